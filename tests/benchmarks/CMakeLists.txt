@@ -12,3 +12,9 @@ foreach(src IN LISTS _benchmarks)
   target_compile_options(${name} PRIVATE ${POINCARE_WARNING_FLAGS})
   target_link_libraries(${name} PRIVATE ${_libs} benchmark::benchmark_main)
 endforeach()
+
+# The peer comparison (tests/benchmarks/peers/run_peer_benchmarks.sh): poincare against
+# hand-written loops, SciPy and GNU Octave. A plain program, not a Google Benchmark one.
+add_executable(peer_comparison "${CMAKE_CURRENT_SOURCE_DIR}/peers/peer_comparison.cc")
+target_compile_options(peer_comparison PRIVATE ${POINCARE_WARNING_FLAGS})
+target_link_libraries(peer_comparison PRIVATE ${_libs})

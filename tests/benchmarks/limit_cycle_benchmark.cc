@@ -6,6 +6,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "hopper_section.h"
 #include "poincare/analysis/limit_cycle_finder.h"
 #include "poincare/analysis/parameter_sweep.h"
 #include "poincare/diagrams/coupled_hoppers.h"
@@ -15,28 +16,11 @@
 namespace poincare {
 namespace {
 
-// The coupled hoppers' section of map (17) with the coordinates of the command-line tool.
-PoincareSection HopperSection() {
-  PoincareSection s = PoincareSection::AtGuard("hopper1/bottom");
-  s.AddContinuousCoordinate("hopper1/x")
-      .AddDiscreteCoordinate("hopper1", 1, 0)
-      .AddDiscreteCoordinate("hopper1", 1, 2)
-      .AddDiscreteCoordinate("hopper1", 1, 3)
-      .AddContinuousCoordinate("hopper2/x")
-      .AddContinuousCoordinate("hopper2/xdot")
-      .AddDiscreteCoordinate("hopper2", 1, 0)
-      .AddDiscreteCoordinate("hopper2", 1, 1, DiscreteCoordinateKind::kTimeRelative)
-      .AddDiscreteCoordinate("hopper2", 1, 2)
-      .AddDiscreteCoordinate("hopper2", 1, 3)
-      .AddDiscreteCoordinate("phase2", 0, 0, DiscreteCoordinateKind::kTimeRelative);
-  return s;
-}
-
 void FindHoppers(benchmark::State& state, JacobianMethod method) {
   const diagrams::CoupledHoppers hoppers;  // Figure 2: omega = 6, beta = 0.1, k_b = -2, k_s = 0.1
   const auto context = hoppers.get_diagram().CreateDefaultContext();
   LimitCycleFinderOptions options;
-  options.section = HopperSection();
+  options.section = benchmarks::CoupledHoppersSection();
   options.warmup_crossings = 2;
   options.jacobian.method = method;
   LimitCycleSummary summary;
@@ -110,7 +94,7 @@ void BM_SweepCoupledHoppersKs(benchmark::State& state) {
         3, Eigen::VectorXd::Constant(1, k_s / (2 * std::numbers::pi)));  // coupler/kappa_2
   };
   options.axes.push_back(axis);
-  options.finder.section = HopperSection();
+  options.finder.section = benchmarks::CoupledHoppersSection();
   options.finder.warmup_crossings = 2;
   options.num_threads = static_cast<int>(state.range(0));
   options.continuation = state.range(1) != 0;

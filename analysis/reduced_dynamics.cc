@@ -276,9 +276,9 @@ ReducedTrajectory SimulateReducedDynamics(const ReducedDynamics& dynamics, doubl
   ReducedDynamicsSystem system(dynamics, {.rest_guard = options.stop_at_rest,
                                           .theta_target = options.stop_at_theta,
                                           .switching_function = options.switching_function});
-  // Two runs. The first finds the end (sampling every step: with a log period, the state
-  // the simulator records at an event is not the state at the crossing); the second, with
-  // no guard, samples the same solution at the requested period up to that end.
+  // Two runs. The first finds the end, sampling every step; the second, with no guard,
+  // samples the same solution at the requested period up to that end (so the samples are
+  // those of an unbroken run and the end is the crossing's state from the event log).
   SimulatorOptions sim_options = options.simulator;
   sim_options.log_period_sec = 0.0;
   sim_options.record_events = true;

@@ -415,6 +415,22 @@ SimulatorStatus Simulator::MakeNonFiniteStatus(const char* what) {
 }
 
 SimulatorStatus Simulator::Finish(SimulatorStatus status) {
+  // A run that stops early ends its periodic logs with the state where it stopped, so the
+  // log always reaches the end of what was computed (a run that reaches its end time
+  // keeps the period: the next AdvanceTo() continues it). A non-finite state is not
+  // sampled: the ports' calculations may not accept it.
+  using Reason = SimulatorStatus::Reason;
+  if (options_.log_period_sec > 0.0 && status.reason() != Reason::kReachedEndTime &&
+      status.reason() != Reason::kNonFiniteState) {
+    const double t = context_->get_time();
+    const auto ends_before = [t](const SignalLog& log) {
+      return log.num_samples() == 0 || log.times().back() < t;
+    };
+    if (log_state_ && ends_before(state_log_))
+      state_log_.Add(t, context_->CopyContinuousStateVector());
+    for (auto& p : port_logs_)
+      if (ends_before(p.log)) p.log.Add(t, p.port->Eval(*p.context));
+  }
   last_status_ = status;
   return status;
 }

@@ -64,7 +64,9 @@ struct SimulatorOptions {
   /// Record every event in the event log.
   bool record_events = true;
   /// Logs sample every accepted step and both sides of each event (0), or at multiples of
-  /// this period [s] through the dense output (> 0).
+  /// this period [s] through the dense output (> 0). With a period, a run that stops before
+  /// its end time (a stop guard or predicate, Zeno, a failed step) adds one last sample
+  /// where it stopped. The event log's states are the crossing's in either case.
   double log_period_sec = 0.0;
 
   /// True if the options are usable; otherwise says why in `why`.

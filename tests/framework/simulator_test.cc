@@ -395,5 +395,47 @@ TEST(SimulatorLogTest, PeriodicLoggingDoesNotMoveEvents) {
   for (size_t i = 1; i < times.size(); ++i) EXPECT_NEAR(times[i] - times[i - 1], 0.01, 1e-12);
 }
 
+TEST(SimulatorLogTest, PeriodicLoggingKeepsTheEventStatesAtTheCrossing) {
+  // Each impact of the elastic ball from 1 m is at x = 0 with v = -sqrt(2 g) before and
+  // +sqrt(2 g) after (energy), whatever the log period.
+  for (double period : {0.0, 0.01, 0.3}) {
+    BouncingBall ball(1.0, 1.0);
+    SimulatorOptions options = TightOptions();
+    options.log_period_sec = period;
+    Simulator simulator(ball, options);
+    simulator.EnableStateLogging();
+    simulator.AdvanceTo(3.0);
+    ASSERT_EQ(simulator.get_event_log().size(), 3) << period;
+    const double v_impact = std::sqrt(2.0 * kGravity);
+    for (int k = 0; k < 3; ++k) {
+      const EventRecord& e = simulator.get_event_log()[k];
+      EXPECT_NEAR(e.state_before[0], 0.0, 1e-9) << period << " " << k;
+      EXPECT_NEAR(e.state_before[1], -v_impact, 1e-9) << period << " " << k;
+      EXPECT_NEAR(e.state_after[1], v_impact, 1e-9) << period << " " << k;
+    }
+  }
+}
+
+TEST(SimulatorLogTest, StopPredicateOnTheEventLogStopsWithTheCrossingState) {
+  // The pattern "stop at the first event": the context after AdvanceTo() is the state just
+  // after the reset at the crossing, for any log period.
+  for (double period : {0.0, 0.01}) {
+    BouncingBall ball(1.0, 1.0);
+    SimulatorOptions options = TightOptions();
+    options.log_period_sec = period;
+    Simulator simulator(ball, options);
+    simulator.EnableStateLogging();
+    simulator.set_stop_predicate(
+        [&simulator](const Context&) { return simulator.get_event_log().size() > 0; });
+    simulator.AdvanceTo(3.0);
+    const double t1 = std::sqrt(2.0 / kGravity);
+    EXPECT_NEAR(simulator.get_context().get_time(), t1, 1e-10) << period;
+    const Eigen::VectorXd x = simulator.get_context().CopyContinuousStateVector();
+    EXPECT_NEAR(x[0], 0.0, 1e-9) << period;
+    EXPECT_NEAR(x[1], std::sqrt(2.0 * kGravity), 1e-9) << period;
+    EXPECT_NEAR(simulator.get_state_log().times().back(), t1, 1e-10) << period;
+  }
+}
+
 }  // namespace
 }  // namespace poincare

@@ -12,7 +12,7 @@ if(NOT POINCARE_BUILD_TESTS)
 endif()
 add_test(NAME example_tutorial COMMAND tutorial)
 add_test(NAME example_tutorial_clock COMMAND tutorial_clock)
-foreach(doc IN ITEMS docs/tutorial.md)
+foreach(doc IN ITEMS docs/tutorial.md README.md)
   string(MAKE_C_IDENTIFIER "${doc}" doc_id)
   add_test(NAME tutorial_doc_snippets_${doc_id}
            COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DDOC=${doc}

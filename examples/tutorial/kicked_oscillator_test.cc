@@ -100,7 +100,7 @@ TEST(ClockTest, FinderAgreesWithTheClosedForm) {
   const poincare::LimitCycleSummary summary =
       poincare::FindLimitCycle(*clock, *clock->CreateDefaultContext(), options);
   const ClockCycle cycle = CalcClockCycle(kOmega, kDamping, kGain, kTargetSpeed);
-  // v* = 0.78749 m/s, mu = 0.36507 (CalcClockCycle); the finder's residual is <= 1e-10.
+  // v* = 0.787473 m/s, mu = 0.365058 (CalcClockCycle); the finder's residual is <= 1e-10.
   ASSERT_THAT(summary, IsStableLimitCycle());
   EXPECT_NEAR(summary.fixed_point[0], cycle.speed, 1e-9);
   EXPECT_NEAR(summary.period_sec, cycle.period_sec, 1e-9);

@@ -40,7 +40,8 @@ def compare(ref, other):
             d = max(d, abs(a - b))
     n_ref = sum(len(v) for v in ref.values())
     n_other = sum(len(v) for v in other.values())
-    return d, n_ref, n_other
+    first = max(abs(ref[h][0] - other[h][0]) for h in ("hopper1", "hopper2"))
+    return d, n_ref, n_other, first
 
 
 def ms(x):
@@ -74,17 +75,17 @@ def main():
         c = compare(ref, bottoms(folder, "bottoms_scipy.csv"))
         row("coupled hoppers, 100 s", h["poincare_cpu_sec"], h["poincare_sec"],
             "SciPy %s solve_ivp RK45, events" % sp["scipy"], sp["scipy_cpu_sec"], sp["scipy_sec"],
-            False, "%.1e (%d/%d bottoms)" % c, ">= 30x", lambda r: r >= 30)
+            False, "%.1e (%d/%d bottoms; first %.1e)" % c, ">= 30x", lambda r: r >= 30)
     if h and oc:
         c = compare(ref, bottoms(folder, "bottoms_octave.csv"))
         row("coupled hoppers, 100 s", h["poincare_cpu_sec"], h["poincare_sec"],
             "Octave %s ode45, its own event location" % oc["octave"], oc["octave_cpu_sec"],
-            oc["octave_sec"], False, "%.1e (%d/%d bottoms)" % c, ">= 100x", lambda r: r >= 100)
+            oc["octave_sec"], False, "%.1e (%d/%d bottoms; first %.1e)" % c, ">= 100x", lambda r: r >= 100)
     if h and op:
         c = compare(ref, bottoms(folder, "bottoms_octave_polished.csv"))
         row("coupled hoppers, 100 s", h["poincare_cpu_sec"], h["poincare_sec"],
             "Octave ode45, events polished to 1e-12 s", op["octave_cpu_sec"], op["octave_sec"],
-            False, "%.1e (%d/%d bottoms)" % c, ">= 100x", lambda r: r >= 100)
+            False, "%.1e (%d/%d bottoms; first %.1e)" % c, ">= 100x", lambda r: r >= 100)
     w = load(folder, "walker.json")
     if w:
         row("SemiQuad walker, 10 steps (%.1f s)" % w["simulated_sec"], w["poincare_cpu_sec"],
@@ -115,14 +116,18 @@ def main():
     if ring:
         print()
         hdr = ["oscillators", "blocks", "simulated [s]", "poincare [sim s / CPU s]",
-               "hand-written [sim s / CPU s]", "overhead", "steps", "max |x - x_hand|"]
+               "poincare [sim s / wall s]", "hand-written [sim s / CPU s]", "overhead (CPU)",
+               "poincare per block and derivative [ns CPU]", "steps", "max |x - x_hand|"]
         print("| " + " | ".join(hdr) + " |")
         print("|" + "---|" * len(hdr))
         for r in ring["rings"]:
-            print("| %d | %d | %g | %.4g | %.4g | %.3g | %d | %.1e |" % (
+            evals = r.get("poincare_derivative_evaluations", 0)
+            per_block = (1e9 * r["poincare_cpu_sec"] / evals / (2 * r["n"])) if evals else float("nan")
+            print("| %d | %d | %g | %.4g | %.4g | %.4g | %.3g | %.0f | %d | %.1e |" % (
                 r["n"], 2 * r["n"], r["simulated_sec"], r["simulated_sec"] / r["poincare_cpu_sec"],
-                r["simulated_sec"] / r["hand_cpu_sec"], r["poincare_cpu_sec"] / r["hand_cpu_sec"],
-                r["poincare_steps"], r["state_difference"]))
+                r["simulated_sec"] / r["poincare_sec"], r["simulated_sec"] / r["hand_cpu_sec"],
+                r["poincare_cpu_sec"] / r["hand_cpu_sec"], per_block, r["poincare_steps"],
+                r["state_difference"]))
     for name in ("load_before.txt", "load_after.txt"):
         path = os.path.join(folder, name)
         if os.path.exists(path):

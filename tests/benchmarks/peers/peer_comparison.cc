@@ -567,7 +567,7 @@ int RunRing(const Args& args) {
     const double T = n <= 1 ? 400.0 : n <= 10 ? 200.0 : n <= 100 ? 20.0 : 2.0;
     Timing best_poincare, best_hand;
     double difference = 0.0;
-    long long steps_p = 0, steps_h = 0;
+    long long steps_p = 0, steps_h = 0, evals_p = 0;
     for (int r = 0; r < args.repeats; ++r) {
       Eigen::VectorXd xp, xh;
       Time(&best_poincare, [&] {
@@ -575,6 +575,7 @@ int RunRing(const Args& args) {
         sim.AdvanceTo(T);
         xp = sim.get_context().CopyContinuousStateVector();
         steps_p = sim.get_statistics().steps;
+        evals_p = sim.get_statistics().derivative_evaluations;
       });
       Time(&best_hand, [&] {
         auto integrator = Integrator::Make(
@@ -592,7 +593,8 @@ int RunRing(const Args& args) {
     }
     std::cout << (first ? "" : ", ") << "{\"n\": " << n << ", \"simulated_sec\": " << Num(T)
               << ", " << best_poincare.Json("poincare") << ", " << best_hand.Json("hand")
-              << ", \"poincare_steps\": " << steps_p << ", \"hand_steps\": "
+              << ", \"poincare_steps\": " << steps_p << ", \"poincare_derivative_evaluations\": "
+              << evals_p << ", \"hand_steps\": "
               << steps_h << ", \"state_difference\": " << Num(difference) << "}";
     first = false;
   }

@@ -13,7 +13,12 @@
 #include "poincare/framework/diagram_builder.h"
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
+#include "poincare/analysis/gait_check.h"
+#include "poincare/models/semiquad_motors.h"
 #include "poincare/systems/context_lookup.h"
+#include "poincare/systems/dc_motor.h"
+#include "poincare/systems/demux.h"
+#include "poincare/systems/mux.h"
 
 namespace poincare::diagrams {
 namespace {
@@ -70,17 +75,74 @@ Eigen::Vector2d SwingFoot(const Eigen::VectorXd& q) {
 double Smooth(double tau) { return tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau); }
 
 constexpr int kModeGroup = 0;
-constexpr int kDoubleSupportGroup = 1;
+constexpr int kDoubleSupportGroup = 1;  // start time, start pose (5), rear-foot anchor (2)
+constexpr int kModeStartGroup = 2;
+
+// The double-support record for a landing at `time` in pose `q`.
+Eigen::VectorXd DoubleSupportRecord(double time, const Eigen::VectorXd& q) {
+  Eigen::Vector2d p;
+  CalcSemiQuadSwingFootKinematics(q, Eigen::VectorXd::Zero(5), &p, nullptr, nullptr);
+  Eigen::VectorXd ds(8);
+  ds << time, q, p;
+  return ds;
+}
 
 }  // namespace
 
-VirtualConstraint MakeSemiQuadPhaseConstraint(const models::SemiQuadGaitPhase& phase) {
-  std::vector<ConstraintCurve> curves;
-  for (int i = 0; i < 4; ++i) {
-    curves.push_back(ConstraintCurve::Linear(phase.theta_begin_rad, phase.theta_end_rad,
-                                             phase.phi_begin_rad[i], phase.phi_end_rad[i]));
+void CalcSemiQuadSwingFootKinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                     const Eigen::Ref<const Eigen::VectorXd>& v,
+                                     Eigen::Vector2d* p, Eigen::Matrix<double, 2, 5>* J,
+                                     Eigen::Vector2d* Jdot_v) {
+  // p = sum_j l_j (cos a_j, sin a_j), a_j = q1 + ... + qj; dp/dq_i = sum_{j >= i} l_j
+  // (-sin a_j, cos a_j); J' v = -sum_j l_j (cos a_j, sin a_j) (a_j')^2.
+  double a = 0.0, a_dot = 0.0;
+  Eigen::Matrix<double, 2, 5> dp_da;  // column j: l_j (-sin a_j, cos a_j)
+  Eigen::Vector2d pos = Eigen::Vector2d::Zero(), jdv = Eigen::Vector2d::Zero();
+  for (int j = 0; j < 5; ++j) {
+    a += q[j];
+    a_dot += v[j];
+    const double l = models::kSemiQuadTable31[j].length_m;
+    const Eigen::Vector2d r(l * std::cos(a), l * std::sin(a));
+    pos += r;
+    jdv -= r * a_dot * a_dot;
+    dp_da.col(j) << -r.y(), r.x();
   }
-  return VirtualConstraint::MakeWithThetaCoordinate(5, 0, std::move(curves));
+  if (p != nullptr) *p = pos;
+  if (Jdot_v != nullptr) *Jdot_v = jdv;
+  if (J != nullptr) {
+    for (int i = 0; i < 5; ++i) J->col(i) = dp_da.rightCols(5 - i).rowwise().sum();
+  }
+}
+
+void CalcSemiQuadDoubleSupportDynamics(const ManipulatorDynamics& dynamics,
+                                       const Eigen::Ref<const Eigen::VectorXd>& q,
+                                       const Eigen::Ref<const Eigen::VectorXd>& v,
+                                       const Eigen::Ref<const Eigen::VectorXd>& u,
+                                       const Eigen::Vector2d& anchor, double rate_per_sec,
+                                       Eigen::VectorXd* vdot, Eigen::Vector2d* lambda) {
+  Eigen::MatrixXd M;
+  Eigen::VectorXd Cv, G;
+  dynamics.calc_mass_matrix(q, &M);
+  dynamics.calc_bias_term(q, v, &Cv);
+  dynamics.calc_gravity_term(q, &G);
+  Eigen::Vector2d p, Jdv;
+  Eigen::Matrix<double, 2, 5> J;
+  CalcSemiQuadSwingFootKinematics(q, v, &p, &J, &Jdv);
+  const double a = rate_per_sec;
+  Eigen::Matrix<double, 7, 7> K = Eigen::Matrix<double, 7, 7>::Zero();
+  K.topLeftCorner(5, 5) = M;
+  K.topRightCorner(5, 2) = -J.transpose();
+  K.bottomLeftCorner(2, 5) = J;
+  Eigen::Matrix<double, 7, 1> rhs;
+  rhs.head(5) = dynamics.actuation_matrix * u - Cv - G;
+  rhs.tail(2) = -Jdv - 2.0 * a * (J * v) - a * a * (p - anchor);
+  const Eigen::Matrix<double, 7, 1> x = K.partialPivLu().solve(rhs);
+  *vdot = x.head(5);
+  if (lambda != nullptr) *lambda = x.tail(2);
+}
+
+VirtualConstraint MakeSemiQuadPhaseConstraint(const models::SemiQuadGaitPhase& phase) {
+  return MakeSemiQuadGaitConstraint(phase);
 }
 
 SemiQuadWalkerPlant::~SemiQuadWalkerPlant() = default;
@@ -134,7 +196,12 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
   x0.head(5) = phase3_start_;
   DeclareContinuousState(x0, {"q1", "q2", "q3", "q4", "q5", "v1", "v2", "v3", "v4", "v5"});
   DeclareDiscreteState(Eigen::VectorXd::Constant(1, static_cast<double>(SemiQuadWalkerMode::kPhase3)));
-  DeclareDiscreteState(Eigen::VectorXd::Zero(6));
+  POINCARE_THROW_UNLESS(options_.contact_stabilization_rate_per_sec >= 0.0,
+                        "SemiQuadWalkerPlant::SemiQuadWalkerPlant(): "
+                        "contact_stabilization_rate_per_sec = ",
+                        options_.contact_stabilization_rate_per_sec, "; expected >= 0 [1/s].");
+  DeclareDiscreteState(Eigen::VectorXd::Zero(8));
+  DeclareDiscreteState(Eigen::VectorXd::Zero(1));
   DeclareVectorInputPort("torque", 4, {"tau2", "tau3", "tau4", "tau5"});
 
   const Prerequisites state_only = Prerequisites::Of({Source::kContinuousState});
@@ -149,18 +216,33 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
       },
       Prerequisites::Of({Source::kDiscreteState}));
   vdot_cache_ = DeclareVectorCacheEntry(
-      "vdot", 5,
-      [this](const LeafContext& context, Eigen::VectorXd* vdot) {
+      "vdot_and_contact_force", 7,
+      [this](const LeafContext& context, Eigen::VectorXd* out) {
         const Eigen::VectorXd& x = context.get_continuous_state();
+        out->resize(7);
+        out->tail(2).setZero();
+        if (InDynamicDoubleSupport(context)) {
+          const Eigen::VectorXd& ds = context.get_discrete_state(kDoubleSupportGroup);
+          Eigen::VectorXd vdot;
+          Eigen::Vector2d lambda;
+          CalcSemiQuadDoubleSupportDynamics(dynamics_, x.head(5), x.tail(5),
+                                            get_input_port(0).Eval(context), ds.tail(2),
+                                            options_.contact_stabilization_rate_per_sec, &vdot,
+                                            &lambda);
+          *out << vdot, lambda;
+          return;
+        }
+        auto vdot = out->head(5);
         if (ReadMode(context) == static_cast<int>(SemiQuadWalkerMode::kDoubleSupport)) {
           // The path's acceleration by central differences of its velocity (see DoCalc...).
           const Eigen::VectorXd& ds = context.get_discrete_state(kDoubleSupportGroup);
           const double t = context.get_time() - ds[0];
           const double h = 1e-5 * options_.double_support_duration_sec;
           Eigen::VectorXd q, qd_plus, qd_minus;
-          CalcDoubleSupportPath(ds.tail(5), t + h, &q, &qd_plus);
-          CalcDoubleSupportPath(ds.tail(5), t - h, &q, &qd_minus);
-          *vdot = (qd_plus - qd_minus) / (2 * h);
+          CalcDoubleSupportPath(ds.segment(1, 5), t + h, &q, &qd_plus);
+          CalcDoubleSupportPath(ds.segment(1, 5), t - h, &q, &qd_minus);
+          vdot = (qd_plus - qd_minus) / (2 * h);
+          out->tail(2).setConstant(std::numeric_limits<double>::quiet_NaN());
           return;
         }
         const Eigen::VectorXd& u = get_input_port(0).Eval(context);
@@ -170,7 +252,7 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
         dynamics_.calc_mass_matrix(x.head(5), &M);
         dynamics_.calc_bias_term(x.head(5), x.tail(5), &Cv);
         dynamics_.calc_gravity_term(x.head(5), &G);
-        *vdot = M.ldlt().solve(tau - Cv - G);
+        vdot = M.ldlt().solve(tau - Cv - G);
       },
       Prerequisites::Of({Source::kContinuousState, Source::kDiscreteState, Source::kTime})
           .AndInput(0));
@@ -178,15 +260,15 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
       "ground_reaction", 2,
       [this](const LeafContext& context, Eigen::VectorXd* f) {
         f->resize(2);
-        if (ReadMode(context) == static_cast<int>(SemiQuadWalkerMode::kDoubleSupport)) {
+        const Eigen::VectorXd& a = EvalCacheVector(context, vdot_cache_);
+        if (!a.tail(2).allFinite()) {  // the kinematic double support
           f->setConstant(std::numeric_limits<double>::quiet_NaN());
           return;
         }
         const Eigen::VectorXd& x = context.get_continuous_state();
         Eigen::Vector2d f2;
-        dynamics_.calc_ground_reaction(x.head(5), x.tail(5), EvalCacheVector(context, vdot_cache_),
-                                       &f2);
-        *f = f2;
+        dynamics_.calc_ground_reaction(x.head(5), x.tail(5), a.head(5), &f2);
+        *f = f2 - a.tail(2);  // m (a_cm - g) less the rear foot's share
       },
       Prerequisites::Of({Source::kContinuousState, Source::kDiscreteState, Source::kTime})
           .AndInput(0)
@@ -198,6 +280,27 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
             1, models::CalcSemiQuadSwingFootHeight(ToSemiQuad(context.get_continuous_state())));
       },
       state_only);
+  DeclareVectorOutputPort(
+      "mode_time", 1,
+      [](const LeafContext& context, Eigen::VectorXd* t) {
+        *t = Eigen::VectorXd::Constant(
+            1, context.get_time() - context.get_discrete_state(kModeStartGroup)[0]);
+      },
+      Prerequisites::Of({Source::kTime, Source::kDiscreteState}));
+  DeclareVectorOutputPort(
+      "rear_ground_reaction", 2,
+      [this](const LeafContext& context, Eigen::VectorXd* f) {
+        *f = EvalCacheVector(context, vdot_cache_).tail(2);
+      },
+      Prerequisites::Of({Source::kContinuousState, Source::kDiscreteState, Source::kTime})
+          .AndInput(0)
+          .AndCacheEntry(vdot_cache_));
+  DeclareVectorOutputPort(
+      "double_support_start", 5,
+      [](const LeafContext& context, Eigen::VectorXd* q) {
+        *q = context.get_discrete_state(kDoubleSupportGroup).segment(1, 5);
+      },
+      Prerequisites::Of({Source::kDiscreteState}));
 
   // Guards, each active in one mode only.
   auto in_mode = [this](SemiQuadWalkerMode mode, double inactive, auto g) {
@@ -209,6 +312,7 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
   auto set_mode = [](LeafContext* context, SemiQuadWalkerMode mode) {
     context->SetDiscreteState(kModeGroup,
                               Eigen::VectorXd::Constant(1, static_cast<double>(mode)));
+    context->SetDiscreteState(kModeStartGroup, Eigen::VectorXd::Constant(1, context->get_time()));
   };
   const auto theta_dot = [](const LeafContext& c) { return c.get_continuous_state()[5]; };
   const auto foot_height = [](const LeafContext& c) {
@@ -226,21 +330,28 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
                  Eigen::VectorXd x = Eigen::VectorXd::Zero(10);
                  x.head(5) = q_plus;  // v+ = 0: a plastic landing on both feet
                  c->SetContinuousState(x);
-                 Eigen::VectorXd ds(6);
-                 ds << c->get_time(), q_plus;
-                 c->SetDiscreteState(kDoubleSupportGroup, ds);
+                 c->SetDiscreteState(kDoubleSupportGroup,
+                                     DoubleSupportRecord(c->get_time(), x.head(5)));
                  set_mode(c, SemiQuadWalkerMode::kDoubleSupport);
                });
-  DeclareGuard("double_support_to_phase3", CrossingDirection::kRising,
-               in_mode(SemiQuadWalkerMode::kDoubleSupport, -1.0,
+  // Double support ends when its path time has passed, or (dynamic) when the rear foot's
+  // normal force falls through zero first: the rear foot lifts off.
+  DeclareGuard("double_support_to_phase3", CrossingDirection::kFalling,
+               in_mode(SemiQuadWalkerMode::kDoubleSupport, 1.0,
                        [this](const LeafContext& c) {
-                         return c.get_time() - c.get_discrete_state(kDoubleSupportGroup)[0] -
-                                options_.double_support_duration_sec;
+                         const double remaining = options_.double_support_duration_sec -
+                                                  (c.get_time() -
+                                                   c.get_discrete_state(kDoubleSupportGroup)[0]);
+                         if (options_.double_support == SemiQuadDoubleSupport::kKinematic)
+                           return remaining;
+                         return std::min(remaining, EvalCacheVector(c, vdot_cache_)[6]);
                        }),
                [this, set_mode](LeafContext* c) {
-                 Eigen::VectorXd x = Eigen::VectorXd::Zero(10);
-                 x.head(5) = phase3_start_;
-                 c->SetContinuousState(x);
+                 if (options_.double_support == SemiQuadDoubleSupport::kKinematic) {
+                   Eigen::VectorXd x = Eigen::VectorXd::Zero(10);
+                   x.head(5) = phase3_start_;
+                   c->SetContinuousState(x);
+                 }
                  set_mode(c, SemiQuadWalkerMode::kPhase3);
                });
   DeclareGuard("phase3_to_phase4", CrossingDirection::kRising,
@@ -268,6 +379,11 @@ int SemiQuadWalkerPlant::ReadMode(const LeafContext& context) const {
   return static_cast<int>(std::lround(context.get_discrete_state(kModeGroup)[0]));
 }
 
+bool SemiQuadWalkerPlant::InDynamicDoubleSupport(const LeafContext& context) const {
+  return options_.double_support == SemiQuadDoubleSupport::kDynamic &&
+         ReadMode(context) == static_cast<int>(SemiQuadWalkerMode::kDoubleSupport);
+}
+
 SemiQuadWalkerMode SemiQuadWalkerPlant::GetMode(const Context& context) const {
   return static_cast<SemiQuadWalkerMode>(ReadMode(
       internal::FindLeafContext(*this, context, "SemiQuadWalkerPlant::GetMode()")));
@@ -283,11 +399,9 @@ void SemiQuadWalkerPlant::SetState(Context* context, SemiQuadWalkerMode mode,
   x << q, v;
   leaf.SetContinuousState(x);
   leaf.SetDiscreteState(kModeGroup, Eigen::VectorXd::Constant(1, static_cast<double>(mode)));
-  if (mode == SemiQuadWalkerMode::kDoubleSupport) {
-    Eigen::VectorXd ds(6);
-    ds << leaf.get_time(), q;
-    leaf.SetDiscreteState(kDoubleSupportGroup, ds);
-  }
+  leaf.SetDiscreteState(kModeStartGroup, Eigen::VectorXd::Constant(1, leaf.get_time()));
+  if (mode == SemiQuadWalkerMode::kDoubleSupport)
+    leaf.SetDiscreteState(kDoubleSupportGroup, DoubleSupportRecord(leaf.get_time(), q));
 }
 
 void SemiQuadWalkerPlant::CalcDoubleSupportPath(const Eigen::VectorXd& q_start, double time_sec,
@@ -329,25 +443,252 @@ void SemiQuadWalkerPlant::CalcDoubleSupportPath(const Eigen::VectorXd& q_start, 
 void SemiQuadWalkerPlant::DoCalcTimeDerivatives(const LeafContext& context,
                                                 Eigen::VectorXd* derivatives) const {
   const Eigen::VectorXd& x = context.get_continuous_state();
-  if (ReadMode(context) == static_cast<int>(SemiQuadWalkerMode::kDoubleSupport)) {
+  if (ReadMode(context) == static_cast<int>(SemiQuadWalkerMode::kDoubleSupport) &&
+      options_.double_support == SemiQuadDoubleSupport::kKinematic) {
     const Eigen::VectorXd& ds = context.get_discrete_state(kDoubleSupportGroup);
     Eigen::VectorXd qdot;
-    CalcDoubleSupportPath(ds.tail(5), context.get_time() - ds[0], nullptr, &qdot);
+    CalcDoubleSupportPath(ds.segment(1, 5), context.get_time() - ds[0], nullptr, &qdot);
     derivatives->head(5) = qdot;
   } else {
     derivatives->head(5) = x.tail(5);
   }
-  derivatives->tail(5) = EvalCacheVector(context, vdot_cache_);
+  derivatives->tail(5) = EvalCacheVector(context, vdot_cache_).head(5);
 }
 
 // ---------------------------------------------------------------------------------------
 
+SemiQuadNominalPhase::SemiQuadNominalPhase(int phase, std::vector<double> time_sec,
+                                           std::vector<double> theta,
+                                           std::vector<double> theta_dot,
+                                           std::vector<double> theta_ddot,
+                                           std::vector<Eigen::VectorXd> torque)
+    : phase_(phase),
+      time_(std::move(time_sec)),
+      theta_(std::move(theta)),
+      theta_dot_(std::move(theta_dot)),
+      theta_ddot_(std::move(theta_ddot)),
+      torque_(std::move(torque)) {
+  const std::size_t n = time_.size();
+  POINCARE_THROW_UNLESS(torque_.empty() || torque_.size() == n, "SemiQuadNominalPhase: phase ",
+                        phase, " has ", torque_.size(), " torques for ", n, " samples.");
+  POINCARE_THROW_UNLESS(n >= 2 && theta_.size() == n && theta_dot_.size() == n &&
+                            theta_ddot_.size() == n,
+                        "SemiQuadNominalPhase: phase ", phase, " has ", n, " times, ",
+                        theta_.size(), " thetas, ", theta_dot_.size(), " rates and ",
+                        theta_ddot_.size(), " accelerations; expected the same number >= 2.");
+  for (std::size_t k = 1; k < n; ++k)
+    POINCARE_THROW_UNLESS(time_[k] > time_[k - 1], "SemiQuadNominalPhase: phase ", phase,
+                          ": the times do not increase at sample ", k, ".");
+}
+
+void SemiQuadNominalPhase::Evaluate(double t, double* theta, double* theta_dot) const {
+  if (t <= time_.front()) {
+    *theta = theta_.front();
+    *theta_dot = theta_dot_.front();
+    return;
+  }
+  if (t >= time_.back()) {  // hold the end
+    *theta = theta_.back();
+    *theta_dot = 0.0;
+    return;
+  }
+  const std::size_t k =
+      static_cast<std::size_t>(std::upper_bound(time_.begin(), time_.end(), t) - time_.begin()) - 1;
+  const double h = time_[k + 1] - time_[k], s = (t - time_[k]) / h;
+  const double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s);
+  const double h01 = s * s * (3 - 2 * s), h11 = s * s * (s - 1);
+  *theta = h00 * theta_[k] + h * h10 * theta_dot_[k] + h01 * theta_[k + 1] +
+           h * h11 * theta_dot_[k + 1];
+  *theta_dot = h00 * theta_dot_[k] + h * h10 * theta_ddot_[k] + h01 * theta_dot_[k + 1] +
+               h * h11 * theta_ddot_[k + 1];
+}
+
+void SemiQuadNominalPhase::EvaluateTorque(double t, Eigen::VectorXd* u) const {
+  if (torque_.empty()) {
+    *u = Eigen::VectorXd::Zero(4);
+    return;
+  }
+  if (t <= time_.front()) {
+    *u = torque_.front();
+    return;
+  }
+  if (t >= time_.back()) {
+    *u = torque_.back();
+    return;
+  }
+  const std::size_t k =
+      static_cast<std::size_t>(std::upper_bound(time_.begin(), time_.end(), t) - time_.begin()) - 1;
+  const double s = (t - time_[k]) / (time_[k + 1] - time_[k]);
+  *u = (1 - s) * torque_[k] + s * torque_[k + 1];
+}
+
+std::vector<SemiQuadNominalPhase> MakeSemiQuadNominalPhases(const MultibodyModel& model,
+                                                            double sample_period_sec) {
+  // Phase 3 from rest at (B.7), 4 from its rest, 1 from rest at (B.1), 2 from its rest
+  // (docs/semiquad_gait.md, "How the gait check runs the gait").
+  std::vector<SemiQuadNominalPhase> out(4);
+  double theta0 = models::GetSemiQuadGaitPhase(3).theta_begin_rad;
+  for (int k : {3, 4, 1, 2}) {
+    if (k == 1) theta0 = models::GetSemiQuadGaitPhase(1).theta_begin_rad;
+    const ReducedDynamics dynamics =
+        MakeSemiQuadReducedDynamics(model, models::GetSemiQuadGaitPhase(k));
+    ReducedSimulationOptions options;
+    options.sample_period_sec = sample_period_sec;
+    options.max_duration_sec = 5.0;
+    options.stop_at_rest = k == 1 || k == 3;
+    if (!options.stop_at_rest)
+      options.switching_function = [](const Eigen::VectorXd& q) {
+        return models::CalcSemiQuadSwingFootHeight(ToSemiQuad(q));
+      };
+    const ReducedTrajectory r = SimulateReducedDynamics(dynamics, theta0, 0.0, options);
+    const auto expected = options.stop_at_rest ? ReducedTrajectory::Ending::kRest
+                                               : ReducedTrajectory::Ending::kSwitchingSurface;
+    POINCARE_THROW_UNLESS(r.ending == expected, "MakeSemiQuadNominalPhases(): phase ", k,
+                          " did not end as designed: ", r.message);
+    std::vector<double> t, th, thd, thdd;
+    std::vector<Eigen::VectorXd> u;
+    for (std::size_t i = 0; i < r.time_sec.size(); ++i) {
+      if (!t.empty() && r.time_sec[i] - r.time_sec[0] <= t.back()) continue;
+      t.push_back(r.time_sec[i] - r.time_sec[0]);
+      th.push_back(r.theta[i]);
+      thd.push_back(r.theta_dot[i]);
+      thdd.push_back(dynamics.CalcThetaDDot(r.theta[i], r.theta_dot[i]));
+      u.push_back(dynamics.CalcConstrainedMotion(r.theta[i], r.theta_dot[i]).actuator_input);
+    }
+    out[k - 1] = SemiQuadNominalPhase(k, std::move(t), std::move(th), std::move(thd),
+                                      std::move(thdd), std::move(u));
+    theta0 = r.theta_end;
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+
+SemiQuadDoubleSupportController::SemiQuadDoubleSupportController(const SemiQuadWalkerPlant& plant,
+                                                                 double kp, double kd)
+    : dynamics_(plant.manipulator_dynamics()),
+      duration_sec_(plant.options().double_support_duration_sec),
+      rate_per_sec_(plant.options().contact_stabilization_rate_per_sec),
+      target_(plant.phase3_start().head(3)),
+      kp_(kp),
+      kd_(kd) {
+  Eigen::VectorXd q_a;
+  MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(3))
+      .CalcConfiguration(kApproachTheta, &q_a, nullptr, nullptr);
+  approach_ = q_a.head(3);
+  POINCARE_THROW_UNLESS(std::isfinite(kp) && std::isfinite(kd) && kp > 0 && kd > 0,
+                        "SemiQuadDoubleSupportController: kp = ", kp, " and kd = ", kd,
+                        "; expected both finite and > 0 [1/s^2], [1/s].");
+  const bool dynamic = plant.options().double_support == SemiQuadDoubleSupport::kDynamic;
+  DeclareVectorInputPort("state", 10);
+  DeclareVectorInputPort("mode", 1);
+  DeclareVectorInputPort("mode_time", 1);
+  DeclareVectorInputPort("double_support_start", 5);
+  DeclareVectorInputPort("single_support_torque", 4);
+  const auto in_double_support = [](const LeafContext& context, const InputPort& mode) {
+    return std::lround(mode.Eval(context)[0]) ==
+           static_cast<long>(SemiQuadWalkerMode::kDoubleSupport);
+  };
+  DeclareVectorOutputPort(
+      "torque", 4,
+      [this, dynamic, in_double_support](const LeafContext& context, Eigen::VectorXd* u) {
+        if (!dynamic || !in_double_support(context, get_input_port(1))) {
+          *u = get_input_port(4).Eval(context);
+          return;
+        }
+        const Eigen::VectorXd& x = get_input_port(0).Eval(context);
+        Eigen::Vector3d q_ref, qd_ref, qdd_ref;
+        CalcPath(get_input_port(3).Eval(context), get_input_port(2).Eval(context)[0], &q_ref,
+                 &qd_ref, &qdd_ref);
+        const Eigen::Vector3d w =
+            qdd_ref + kd_ * (qd_ref - x.segment(5, 3)) + kp_ * (q_ref - x.head(3));
+        // v' = a0 + A u: the drift and the columns of the linear map from u.
+        const Eigen::Vector2d anchor = [&] {
+          Eigen::Vector2d p;
+          CalcSemiQuadSwingFootKinematics(get_input_port(3).Eval(context), Eigen::VectorXd::Zero(5),
+                                          &p, nullptr, nullptr);
+          return p;
+        }();
+        Eigen::VectorXd a0, col;
+        CalcSemiQuadDoubleSupportDynamics(dynamics_, x.head(5), x.tail(5), Eigen::VectorXd::Zero(4),
+                                          anchor, rate_per_sec_, &a0, nullptr);
+        Eigen::Matrix<double, 3, 4> A;
+        for (int i = 0; i < 4; ++i) {
+          CalcSemiQuadDoubleSupportDynamics(dynamics_, x.head(5), x.tail(5),
+                                            Eigen::VectorXd::Unit(4, i), anchor, rate_per_sec_,
+                                            &col, nullptr);
+          A.col(i) = (col - a0).head(3);
+        }
+        *u = A.completeOrthogonalDecomposition().solve(w - a0.head(3));
+      },
+      Prerequisites().AndInput(0).AndInput(1).AndInput(2).AndInput(3).AndInput(4));
+  DeclareVectorOutputPort(
+      "reference", 6,
+      [this, in_double_support](const LeafContext& context, Eigen::VectorXd* r) {
+        r->resize(6);
+        if (!in_double_support(context, get_input_port(1))) {
+          r->setConstant(std::numeric_limits<double>::quiet_NaN());
+          return;
+        }
+        Eigen::Vector3d q_ref, qd_ref;
+        CalcPath(get_input_port(3).Eval(context), get_input_port(2).Eval(context)[0], &q_ref,
+                 &qd_ref, nullptr);
+        *r << q_ref, qd_ref;
+      },
+      Prerequisites().AndInput(1).AndInput(2).AndInput(3));
+}
+
+void SemiQuadDoubleSupportController::CalcPath(const Eigen::Ref<const Eigen::VectorXd>& q_start,
+                                               double time_sec, Eigen::Vector3d* q,
+                                               Eigen::Vector3d* qdot,
+                                               Eigen::Vector3d* qddot) const {
+  // Stage A (0 .. T_A): rest to rest from the landing pose to the phase-3 constraint at
+  // theta_A; stage B (T_A .. T): along the constraint from theta_A to its start 0.35.
+  const double T = duration_sec_, T_a = approach_fraction_ * T;
+  const bool stage_a = time_sec < T_a;
+  const double t0 = stage_a ? 0.0 : T_a, span = stage_a ? T_a : T - T_a;
+  const double tau = std::clamp((time_sec - t0) / span, 0.0, 1.0);
+  const double s = Smooth(tau);
+  const double ds = 30.0 * tau * tau * (1 - tau) * (1 - tau) / span;        // s' [1/s]
+  const double dds = 60.0 * tau * (1 - tau) * (1 - 2 * tau) / (span * span);  // s'' [1/s^2]
+  Eigen::Vector3d from, delta;
+  if (stage_a) {
+    from = q_start.head(3);
+    delta = approach_ - from;
+  } else {
+    from = approach_;
+    delta = target_ - approach_;  // a straight segment of the (linear) phase-3 constraint
+  }
+  if (q != nullptr) *q = from + s * delta;
+  if (qdot != nullptr) *qdot = ds * delta;
+  if (qddot != nullptr) *qddot = dds * delta;
+}
+
+// ---------------------------------------------------------------------------------------
+
+SemiQuadWalkerOptions MakeSemiQuadWalkerOptions(VirtualConstraintControlLaw law, bool motors) {
+  SemiQuadWalkerOptions o;
+  o.law = law;
+  o.motors = motors;
+  if (law == VirtualConstraintControlLaw::kComputedTorque) {
+    o.kp = 400.0;  // y'' + 40 y' + 400 y = 0 [1/s^2, 1/s]
+    o.ki = 0.0;
+    o.kd = 40.0;
+  } else {
+    o.kp = 800.0;  // Appendix A.3 [N m/rad]
+    o.ki = 0.1;    // [N m/(rad s)]
+    o.kd = 10.0;   // [N m s/rad]
+  }
+  return o;
+}
+
 SemiQuadWalker::~SemiQuadWalker() = default;
 
-SemiQuadWalker::SemiQuadWalker(const SemiQuadWalkerOptions& options) {
+SemiQuadWalker::SemiQuadWalker(const SemiQuadWalkerOptions& options) : options_(options) {
   DiagramBuilder builder;
   plant_ = builder.AddNamedSystem("semiquad",
                                   std::make_unique<SemiQuadWalkerPlant>(options.model, options.plant));
+  nominal_ = MakeSemiQuadNominalPhases(plant_->model());
   std::vector<VirtualConstraint> phases;
   for (int k = 1; k <= 4; ++k) phases.push_back(MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(k)));
   phases.push_back(MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(3)));  // double support
@@ -357,12 +698,63 @@ SemiQuadWalker::SemiQuadWalker(const SemiQuadWalkerOptions& options) {
   c.ki_default = options.ki;
   c.kd_default = options.kd;
   c.phase_source = VirtualConstraintPhaseSource::kInputPort;
+  if (options.law == VirtualConstraintControlLaw::kPidOnTimeReference) {
+    for (int k = 0; k < 4; ++k) {
+      const SemiQuadNominalPhase* nominal = &nominal_[k];
+      c.theta_references.push_back([nominal](double t, double* theta, double* theta_dot) {
+        nominal->Evaluate(t, theta, theta_dot);
+      });
+    }
+    // The double support's slot: hold the phase-3 start (its torque is not used there).
+    const double theta3 = nominal_[2].theta_start();
+    c.theta_references.push_back([theta3](double, double* theta, double* theta_dot) {
+      *theta = theta3;
+      *theta_dot = 0.0;
+    });
+    if (options.feedforward) {
+      for (int k = 0; k < 5; ++k) {
+        const SemiQuadNominalPhase* nominal = &nominal_[k == 4 ? 2 : k];
+        c.feedforward.push_back(
+            [nominal](double t, Eigen::VectorXd* u) { nominal->EvaluateTorque(t, u); });
+      }
+    }
+  }
   controller_ = builder.AddNamedSystem(
       "controller", std::make_unique<VirtualConstraintController>(
                         std::move(phases), plant_->manipulator_dynamics(), c));
+  double_support_ = builder.AddNamedSystem(
+      "double_support", std::make_unique<SemiQuadDoubleSupportController>(
+                            *plant_, options.double_support_kp, options.double_support_kd));
   builder.Connect(plant_->state_output_port(), controller_->state_input_port());
   builder.Connect(plant_->mode_output_port(), controller_->phase_input_port());
-  builder.Connect(controller_->torque_output_port(), plant_->torque_input_port());
+  if (options.law == VirtualConstraintControlLaw::kPidOnTimeReference)
+    builder.Connect(plant_->mode_time_output_port(), controller_->phase_time_input_port());
+  builder.Connect(plant_->state_output_port(), double_support_->state_input_port());
+  builder.Connect(plant_->mode_output_port(), double_support_->mode_input_port());
+  builder.Connect(plant_->mode_time_output_port(), double_support_->mode_time_input_port());
+  builder.Connect(plant_->double_support_start_output_port(),
+                  double_support_->double_support_start_input_port());
+  builder.Connect(controller_->torque_output_port(), double_support_->single_support_torque_input_port());
+  if (!options.motors) {
+    builder.Connect(double_support_->torque_output_port(), plant_->torque_input_port());
+  } else {
+    auto* split = builder.AddNamedSystem("torque_split",
+                                         std::make_unique<Demux>(std::vector<int>{1, 1, 1, 1}));
+    auto* join = builder.AddNamedSystem("motor_torques",
+                                        std::make_unique<Mux>(std::vector<int>{1, 1, 1, 1}));
+    builder.Connect(double_support_->torque_output_port(), split->input_port());
+    for (int i = 0; i < 4; ++i) {
+      const models::SemiQuadMotorSlot& slot = models::kSemiQuadMotorSlots[i];
+      DcMotorParams params = models::MakeSemiQuadMotorParams(slot.kind);
+      if (options.motor_torque_limit == SemiQuadMotorTorqueLimit::kNone)
+        params.motor_torque_limit_N_m = std::numeric_limits<double>::infinity();
+      auto* motor = builder.AddNamedSystem(std::string("motor_") + slot.joint,
+                                           std::make_unique<DcMotor>(DcMotorCommand::kTorque, params));
+      builder.Connect(split->output_port(i), motor->command_input_port());
+      builder.Connect(motor->joint_torque_output_port(), join->input_port(i));
+    }
+    builder.Connect(join->output_port(), plant_->torque_input_port());
+  }
   diagram_ = builder.Build("semiquad_walker");
 }
 

@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -44,12 +45,46 @@ enum class SemiQuadLandingVelocity {
   kCarry,
 };
 
+/// How SemiQuadWalkerPlant models the double support between phases 2 and 3.
+enum class SemiQuadDoubleSupport {
+  /// Both feet on the ground as dynamics: the 5-coordinate robot with the rear foot held by
+  /// a holonomic contact constraint (2 contact forces), so 3 degrees of freedom driven by the
+  /// 4 joint torques (SemiQuadDoubleSupportController). The default.
+  kDynamic,
+  /// A prescribed path that ignores the torques and the forces of the closed chain, ending
+  /// exactly at the phase-3 start (the step-to-step map is then constant).
+  kKinematic,
+};
+
 /// Options of SemiQuadWalkerPlant.
 struct SemiQuadWalkerPlantOptions {
   /// Duration of the double-support reconfiguration [s] (the thesis does not give it).
   double double_support_duration_sec = 0.5;
   SemiQuadLandingVelocity landing = SemiQuadLandingVelocity::kStop;
+  SemiQuadDoubleSupport double_support = SemiQuadDoubleSupport::kKinematic;
+  /// kDynamic: the contact constraint's drift is held by Baumgarte stabilization,
+  /// p'' = -2 a p' - a^2 (p - p0) for the rear foot p, with this a [1/s].
+  double contact_stabilization_rate_per_sec = 20.0;
 };
+
+/// The rear ("swing") foot of the SemiQuad model (links 1..5 from the stance foot) in closed
+/// form: its position p(q) (x, z) [m], the Jacobian J = dp/dq (2 x 5) and J'(q, v) v (2)
+/// [m/s^2]. Any output may be null.
+void CalcSemiQuadSwingFootKinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                     const Eigen::Ref<const Eigen::VectorXd>& v,
+                                     Eigen::Vector2d* p, Eigen::Matrix<double, 2, 5>* J,
+                                     Eigen::Vector2d* Jdot_v);
+
+/// The forward dynamics of the SemiQuad in double support (rear foot held):
+///     M v' + C v + G = B u + J^T lambda,   J v' = -J' v - 2 a J v - a^2 (p - p0),
+/// solved as one linear system for v' (5) and lambda (2, the ground's force on the rear foot
+/// in the x-z plane [N]). With u = 0 gives the drift terms; the map from u is linear.
+void CalcSemiQuadDoubleSupportDynamics(const ManipulatorDynamics& dynamics,
+                                       const Eigen::Ref<const Eigen::VectorXd>& q,
+                                       const Eigen::Ref<const Eigen::VectorXd>& v,
+                                       const Eigen::Ref<const Eigen::VectorXd>& u,
+                                       const Eigen::Vector2d& anchor, double rate_per_sec,
+                                       Eigen::VectorXd* vdot, Eigen::Vector2d* lambda);
 
 /// The SemiQuad pinned at its stance foot, with the gait's modes.
 ///
@@ -62,19 +97,28 @@ struct SemiQuadWalkerPlantOptions {
 /// - mode
 /// - ground_reaction
 /// - swing_foot_height
+/// - mode_time
+/// - rear_ground_reaction
+/// - double_support_start
 /// @endsystem
 ///
 /// - Ports: `torque` (4: tau2..tau5 on q2..q5 [N m]). `state` = (q, v) (10), `mode` (1, a
 ///   SemiQuadWalkerMode as a double) and `swing_foot_height` (1, the function of (3.4) [m])
 ///   read only the state. `ground_reaction` = (f_x, f_z) [N] on the stance foot from the
-///   forward dynamics (direct feedthrough from `torque`); NaN in double support, where the
-///   load is shared by two feet.
+///   forward dynamics (direct feedthrough from `torque`); in the dynamic double support the
+///   stance foot's share, m (a_cm - g) - lambda; NaN in the kinematic double support.
+///   `rear_ground_reaction` (2) [N]: lambda, the ground's force on the rear foot in the
+///   dynamic double support; 0 in single support; NaN in the kinematic double support.
+///   `mode_time` (1) [s]: the time since the current mode began (for references in time).
+///   `double_support_start` (5): the pose at which the last double support began [rad].
 /// - State: continuous (q1..q5, v1..v5) in the coordinates of models/semiquad_model.h;
-///   discrete group 0 = the mode; group 1 = the double support's start time and start pose
-///   (6 numbers).
+///   discrete group 0 = the mode; group 1 = the double support's start time, start pose
+///   and rear-foot anchor p0 (8 numbers); group 2 = the current mode's start time [s].
 /// - Dynamics: in the single-support modes M v' + C v + G = B tau (the model of
-///   models/semiquad_model.h, through MultibodyModel). In double support the motion is
-///   kinematic (the robot is a closed chain; its forces are not modelled): q1..q3 move from
+///   models/semiquad_model.h, through MultibodyModel). In the dynamic double support (the
+///   default) the rear foot is held at the point where it landed
+///   (CalcSemiQuadDoubleSupportDynamics()). In the kinematic double support the motion is
+///   prescribed (the robot is a closed chain; its forces are not modelled): q1..q3 move from
 ///   the landing pose to the phase-3 start (0.35, 0.1, 2.4, from (B.7), (B.9)) along
 ///   s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, tau = time / double_support_duration_sec, and
 ///   q4, q5 follow by two-link inverse kinematics so that the rear foot slides from where it
@@ -85,8 +129,8 @@ struct SemiQuadWalkerPlantOptions {
 ///   - "phase1_to_phase2": theta' falls through 0 (Gamma^(1.2)); identity reset.
 ///   - "phase2_to_double_support": the swing-foot height falls through 0 (Gamma^(2.3));
 ///     reset q+ = F q- + (pi, 0, 0, 0, 0) (3.5), v+ = 0 (a plastic landing on both feet).
-///   - "double_support_to_phase3": the reconfiguration time has passed; reset to the
-///     phase-3 start at rest.
+///   - "double_support_to_phase3": the reconfiguration time has passed; the state is kept
+///     (dynamic) or reset to the phase-3 start at rest (kinematic).
 ///   - "phase3_to_phase4": theta' rises through 0 (Gamma^(3.4)); identity reset.
 ///   - "phase4_to_phase1": the swing-foot height falls through 0 (Gamma^(4.1)); reset
 ///     q+ = F q- + (-pi, 0, 0, 0, 0) (3.6), v+ = 0 or F v- (3.7) (SemiQuadLandingVelocity).
@@ -108,6 +152,12 @@ class SemiQuadWalkerPlant final : public LeafSystem {
   const OutputPort& mode_output_port() const { return get_output_port(1); }
   const OutputPort& ground_reaction_output_port() const { return get_output_port(2); }
   const OutputPort& swing_foot_height_output_port() const { return get_output_port(3); }
+  const OutputPort& mode_time_output_port() const { return get_output_port(4); }
+  const OutputPort& rear_ground_reaction_output_port() const { return get_output_port(5); }
+  const OutputPort& double_support_start_output_port() const { return get_output_port(6); }
+  const SemiQuadWalkerPlantOptions& options() const { return options_; }
+  /// Phi_3(0.35): the phase-3 start of (B.7), (B.9) [rad].
+  const Eigen::VectorXd& phase3_start() const { return phase3_start_; }
 
   /// The mode in `context` (the plant's, or a diagram's containing it).
   SemiQuadWalkerMode GetMode(const Context& context) const;
@@ -122,12 +172,127 @@ class SemiQuadWalkerPlant final : public LeafSystem {
  private:
   void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* derivatives) const final;
   int ReadMode(const LeafContext& context) const;
+  bool InDynamicDoubleSupport(const LeafContext& context) const;
 
   MultibodyModel model_;
   ManipulatorDynamics dynamics_;
   SemiQuadWalkerPlantOptions options_;
   Eigen::VectorXd phase3_start_;  // Phi_3(0.35)
-  int vdot_cache_ = -1;
+  int vdot_cache_ = -1;  // (v', lambda): 7 numbers
+};
+
+/// A nominal solution theta*(t) of one phase's reduced dynamics (2.5), sampled, for
+/// references in time. Between samples it is the cubic Hermite interpolant of (theta,
+/// theta'), with theta'' from (2.5) for the slopes of theta' (error ~ h^4 for samples h
+/// apart); before the start it is the start, after the end it holds the end at rest (a
+/// swing phase whose foot has not landed yet keeps the landing pose until it does).
+class SemiQuadNominalPhase {
+ public:
+  SemiQuadNominalPhase() = default;
+  /// @throws std::exception unless the four vectors have the same size >= 2 and the times
+  ///         increase.
+  SemiQuadNominalPhase(int phase, std::vector<double> time_sec, std::vector<double> theta,
+                       std::vector<double> theta_dot, std::vector<double> theta_ddot,
+                       std::vector<Eigen::VectorXd> torque = {});
+  int phase() const { return phase_; }
+  double duration_sec() const { return time_.empty() ? 0.0 : time_.back(); }
+  double theta_start() const { return theta_.front(); }
+  double theta_end() const { return theta_.back(); }
+  double theta_dot_end() const { return theta_dot_.back(); }
+  const std::vector<double>& time_sec() const { return time_; }
+  const std::vector<double>& theta() const { return theta_; }
+  const std::vector<double>& theta_dot() const { return theta_dot_; }
+  /// theta*(t), theta*'(t) at t [s] after the phase began.
+  void Evaluate(double t_sec, double* theta, double* theta_dot) const;
+  /// The joint torques u*(t) (4) [N m] the nominal motion takes, interpolated linearly
+  /// (held beyond the ends); zero if none were given.
+  void EvaluateTorque(double t_sec, Eigen::VectorXd* u) const;
+
+ private:
+  int phase_ = 0;
+  std::vector<double> time_, theta_, theta_dot_, theta_ddot_;
+  std::vector<Eigen::VectorXd> torque_;
+};
+
+/// The nominal phases of the Appendix B gait on `model` (phases 1..4 in this order): phase
+/// 3 from rest at 0.35 (B.7) to rest, phase 4 from there to the foot contact (3.4), phase 1
+/// from rest at 2.7900 (B.1) to rest, phase 2 from there to the foot contact; the readings
+/// of docs/semiquad_gait.md. Sampled every `sample_period_sec` [s].
+/// @throws std::exception if a phase does not end as designed within 5 s.
+std::vector<SemiQuadNominalPhase> MakeSemiQuadNominalPhases(const MultibodyModel& model,
+                                                            double sample_period_sec = 1e-3);
+
+/// The controller of the double support (SemiQuadDoubleSupport::kDynamic): computed torque
+/// on the constrained dynamics with PD, designed in docs/semiquad_gait.md. In the other
+/// modes it passes the single-support controller's torque through.
+///
+/// @system
+/// name: SemiQuadDoubleSupportController
+/// input_ports:
+/// - state
+/// - mode
+/// - mode_time
+/// - double_support_start
+/// - single_support_torque
+/// output_ports:
+/// - torque
+/// - reference
+/// @endsystem
+///
+/// - The path of the independent coordinates (q1, q2, q3), each stage rest to rest along
+///   s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5: stage A (the first 60 % of the duration) from
+///   the landing pose to the phase-3 constraint (B.9) at theta = kApproachTheta, stage B
+///   along that constraint to its start (0.35, 0.1, 2.4) of (B.7); held after the end. q4,
+///   q5 follow from the closed chain (the rear foot stays where it landed). The rear foot
+///   lifts off (its normal force falls through zero, the plant's guard) during stage B, where
+///   the robot's mass centre passes over the stance foot: the phase-3 start itself cannot be
+///   held on two feet (at rest there the rear foot would have to pull, -11 N).
+/// - The law: the constrained dynamics give v' = a0 + A u (CalcSemiQuadDoubleSupportDynamics()
+///   is linear in u); the three equations (A u)_{1..3} = w - a0_{1..3} with
+///   w = q_ref'' + Kd (q_ref' - q') + Kp (q_ref - q) on q1..q3 leave one direction of the 4
+///   torques free, and u is the minimum-norm solution.
+/// - Ports: `state` (10), `mode` (1), `mode_time` (1) [s], `double_support_start` (5) from
+///   SemiQuadWalkerPlant; `single_support_torque` (4) [N m]; `torque` (4) [N m];
+///   `reference` (6): q_ref, q_ref' of q1..q3 in double support (NaN otherwise).
+class SemiQuadDoubleSupportController final : public LeafSystem {
+ public:
+  /// @param kp, kd the PD gains on q1..q3 [1/s^2], [1/s].
+  SemiQuadDoubleSupportController(const SemiQuadWalkerPlant& plant, double kp, double kd);
+  SemiQuadDoubleSupportController(const SemiQuadDoubleSupportController&) = delete;
+  SemiQuadDoubleSupportController& operator=(const SemiQuadDoubleSupportController&) = delete;
+
+  const InputPort& state_input_port() const { return get_input_port(0); }
+  const InputPort& mode_input_port() const { return get_input_port(1); }
+  const InputPort& mode_time_input_port() const { return get_input_port(2); }
+  const InputPort& double_support_start_input_port() const { return get_input_port(3); }
+  const InputPort& single_support_torque_input_port() const { return get_input_port(4); }
+  const OutputPort& torque_output_port() const { return get_output_port(0); }
+  const OutputPort& reference_output_port() const { return get_output_port(1); }
+
+  /// q_ref, q_ref', q_ref'' of q1..q3 at `time_sec` after a landing in pose `q_start`.
+  void CalcPath(const Eigen::Ref<const Eigen::VectorXd>& q_start, double time_sec,
+                Eigen::Vector3d* q, Eigen::Vector3d* qdot, Eigen::Vector3d* qddot) const;
+
+  /// Stage A of the path ends on the phase-3 constraint at this theta [rad].
+  static constexpr double kApproachTheta = 0.45;
+
+ private:
+  ManipulatorDynamics dynamics_;
+  double duration_sec_;
+  double approach_fraction_ = 0.6;  // T_A / T
+  Eigen::Vector3d approach_;
+  double rate_per_sec_;
+  Eigen::Vector3d target_;
+  double kp_, kd_;
+};
+
+/// Where the joint-torque limits of the DC motors come from (SemiQuadWalkerOptions::motors).
+enum class SemiQuadMotorTorqueLimit {
+  /// No limit: Table 3.4's "Torque" read as a rated torque, not a bound (the gait needs
+  /// 20 N m at the stance knee and 36 N m at the stance hip; docs/semiquad_gait.md).
+  kNone,
+  /// n T_max of Table 3.4 (4.3 N m knee, 5.7 N m haunch): the robot cannot hold the gait.
+  kTable34,
 };
 
 /// Options of SemiQuadWalker.
@@ -135,20 +300,42 @@ struct SemiQuadWalkerOptions {
   /// The reading of Table 3.1 that reproduces the thesis (docs/semiquad_gait.md).
   models::SemiQuadOptions model{.mass_centre_from = models::SemiQuadMassCentreFrom::kBodyEnd};
   SemiQuadWalkerPlantOptions plant{};
-  /// The control law and its gains. The default is computed torque with y'' + 40 y' +
-  /// 400 y = 0 (a double pole at -20 1/s) [1/s^2, 1/s^3, 1/s]. The thesis's PID on y
-  /// (Appendix A.3: kPid with kp = 800, ki = 0.1, kd = 10 [N m/rad, N m/(rad s), N m s/rad])
-  /// is available but unstable on this model: with u = -(Kp y + Kd y'), y'' = -N (Kp y +
-  /// Kd y') + ..., and N = J M^-1 B has eigenvalues -17.9 and -0.27 at the phase-3 start
-  /// (a complex pair with real part -1.75 in phase 1), so y grows at about
-  /// sqrt(17.9 x 800) = 120 1/s (docs/semiquad_gait.md).
+  /// The single-support control law and its gains; MakeSemiQuadWalkerOptions() sets the
+  /// gains that go with each law. The default is computed torque with y'' + 40 y' +
+  /// 400 y = 0 (a double pole at -20 1/s) [1/s^2, 1/s^3, 1/s].
+  /// - kPidOnTimeReference: the thesis's PID (Appendix A.3: kp = 800, ki = 0.1, kd = 10
+  ///   [N m/rad, N m/(rad s), N m s/rad]) on each joint's error against phi(theta*(t)),
+  ///   theta*(t) the phase's nominal solution (MakeSemiQuadNominalPhases()), restarted at
+  ///   each mode switch: it walks (docs/semiquad_gait.md).
+  /// - kPid: the same PID on y = q_a - phi(theta) at the measured theta. Unstable on this
+  ///   model: with u = -(Kp y + Kd y'), y'' = -N (Kp y + Kd y') + ..., and N = J M^-1 B has
+  ///   eigenvalues -17.9 and -0.27 at the phase-3 start (a complex pair with real part
+  ///   -1.75 in phase 1), so y grows at about sqrt(17.9 x 800) = 120 1/s.
   VirtualConstraintControlLaw law = VirtualConstraintControlLaw::kComputedTorque;
   double kp = 400.0;
   double ki = 0.0;
   double kd = 40.0;
+  /// kPidOnTimeReference: add the nominal motion's joint torques u*(t) to the PID. Without
+  /// them P = 800 must build a 0.045 rad error to hold the stance hip's 36 N m, and the
+  /// robot falls in the first step (docs/semiquad_gait.md).
+  bool feedforward = true;
+  /// The double-support controller's PD on q1..q3 (kDynamic): a double pole at -20 1/s.
+  double double_support_kp = 400.0;  ///< [1/s^2]
+  double double_support_kd = 40.0;   ///< [1/s]
+  /// Four DcMotor blocks (torque command, Table 3.4 via models/semiquad_motors.h) between
+  /// the controllers and the plant. Their rotor inertia n^2 J_m is already in Table 3.1's
+  /// link inertias (the reading that reproduces the gait), so they add none.
+  bool motors = false;
+  SemiQuadMotorTorqueLimit motor_torque_limit = SemiQuadMotorTorqueLimit::kNone;
 };
 
-/// The walker diagram: plant -> controller (state and mode) -> plant (torque).
+/// SemiQuadWalkerOptions with the gains that go with `law`: computed torque 400, 0, 40
+/// (a double pole at -20 1/s); kPid and kPidOnTimeReference 800, 0.1, 10 (Appendix A.3).
+SemiQuadWalkerOptions MakeSemiQuadWalkerOptions(VirtualConstraintControlLaw law,
+                                                bool motors = false);
+
+/// The walker diagram: plant -> controller (state and mode) -> double-support controller
+/// -> (DC motors) -> plant (torque).
 class SemiQuadWalker {
  public:
   explicit SemiQuadWalker(const SemiQuadWalkerOptions& options = {});
@@ -159,6 +346,12 @@ class SemiQuadWalker {
   const Diagram& get_diagram() const { return *diagram_; }
   const SemiQuadWalkerPlant& get_plant() const { return *plant_; }
   const VirtualConstraintController& get_controller() const { return *controller_; }
+  const SemiQuadDoubleSupportController& get_double_support_controller() const {
+    return *double_support_;
+  }
+  const SemiQuadWalkerOptions& options() const { return options_; }
+  /// The nominal phases 1..4 (index k - 1), as MakeSemiQuadNominalPhases() gives them.
+  const std::vector<SemiQuadNominalPhase>& nominal_phases() const { return nominal_; }
 
   /// Puts the robot at the start of gait phase `phase` (1..4) on that phase's constraint at
   /// (theta, theta'), in `root` (a context of get_diagram()).
@@ -166,9 +359,12 @@ class SemiQuadWalker {
   void SetStateOnConstraint(Context* root, int phase, double theta, double theta_dot) const;
 
  private:
+  SemiQuadWalkerOptions options_;
+  std::vector<SemiQuadNominalPhase> nominal_;
   std::unique_ptr<Diagram> diagram_;
   SemiQuadWalkerPlant* plant_ = nullptr;
   VirtualConstraintController* controller_ = nullptr;
+  SemiQuadDoubleSupportController* double_support_ = nullptr;
 };
 
 /// The constraint of an Appendix B phase (theta = q1; q2..q5 on the phase's lines, extended

@@ -33,7 +33,9 @@ VirtualConstraintController::VirtualConstraintController(std::vector<VirtualCons
     : phases_(std::move(phases)),
       plant_(std::move(plant)),
       law_(options.law),
-      phase_source_(options.phase_source) {
+      phase_source_(options.phase_source),
+      theta_references_(std::move(options.theta_references)),
+      feedforward_(std::move(options.feedforward)) {
   POINCARE_THROW_UNLESS(!phases_.empty(), kCtor, ": no phase; give one VirtualConstraint per "
                         "phase.");
   n_ = plant_.num_positions;
@@ -50,7 +52,7 @@ VirtualConstraintController::VirtualConstraintController(std::vector<VirtualCons
   for (std::size_t p = 0; p < phases_.size(); ++p) {
     POINCARE_THROW_UNLESS(phases_[p].num_positions() == n_, kCtor, ": phase ", p, " has ",
                           phases_[p].num_positions(), " coordinates; the plant has ", n_, ".");
-    if (law_ == VirtualConstraintControlLaw::kPid) {
+    if (law_ != VirtualConstraintControlLaw::kComputedTorque) {
       const Eigen::MatrixXd SB = phases_[p].selection_matrix() * plant_.actuation_matrix;
       Eigen::FullPivLU<Eigen::MatrixXd> lu(SB);
       POINCARE_THROW_UNLESS(SB.rows() == SB.cols() && lu.isInvertible(), kCtor,
@@ -60,6 +62,17 @@ VirtualConstraintController::VirtualConstraintController(std::vector<VirtualCons
                             "Use computed torque.");
       pid_maps_.push_back(lu.inverse());
     }
+  }
+  if (law_ == VirtualConstraintControlLaw::kPidOnTimeReference) {
+    POINCARE_THROW_UNLESS(static_cast<int>(theta_references_.size()) == num_phases(), kCtor,
+                          ": kPidOnTimeReference needs one theta reference per phase; got ",
+                          theta_references_.size(), " for ", num_phases(), " phases.");
+    for (std::size_t p = 0; p < theta_references_.size(); ++p)
+      POINCARE_THROW_UNLESS(static_cast<bool>(theta_references_[p]), kCtor,
+                            ": the theta reference of phase ", p, " is empty.");
+    POINCARE_THROW_UNLESS(feedforward_.empty() || static_cast<int>(feedforward_.size()) == num_phases(),
+                          kCtor, ": ", feedforward_.size(), " feedforward torques for ",
+                          num_phases(), " phases; give one per phase or none.");
   }
   const int k = n_ - 1;
   const Eigen::VectorXd kp = GainVector("kp", options.kp, options.kp_default, k);
@@ -88,12 +101,29 @@ VirtualConstraintController::VirtualConstraintController(std::vector<VirtualCons
     DeclareDiscreteState(Eigen::VectorXd::Constant(1, options.initial_phase));
     depends.And(Source::kDiscreteState);
   }
+  if (phase_source_ == VirtualConstraintPhaseSource::kInputPort &&
+      options.restart_integral_on_input_phase_change) {
+    integral_origin_group_ = DeclareDiscreteState(Eigen::VectorXd::Constant(1 + k, -1.0));
+    depends.And(Source::kDiscreteState);
+    DeclarePerStepUpdate([this, k](LeafContext* context) {
+      const double phase = get_input_port(1).Eval(*context)[0];
+      if (context->get_discrete_state(integral_origin_group_)[0] == phase) return;
+      Eigen::VectorXd origin(1 + k);
+      origin << phase, context->get_continuous_state();
+      context->SetDiscreteState(integral_origin_group_, origin);
+    });
+  }
+  if (law_ == VirtualConstraintControlLaw::kPidOnTimeReference) {
+    phase_time_port_ = DeclareVectorInputPort("phase_time", 1).get_index();
+    depends.AndInput(phase_time_port_);
+  }
 
   DeclareVectorOutputPort(
       "torque", m_,
       [this](const LeafContext& context, Eigen::VectorXd* u) {
         const Eigen::VectorXd& x = get_input_port(0).Eval(context);
-        CalcTorque(ReadPhase(context), x.head(n_), x.tail(n_), context.get_continuous_state(),
+        CalcTorque(ReadPhase(context), ReadPhaseTime(context), x.head(n_), x.tail(n_),
+                   ReadIntegral(context),
                    context.get_numeric_parameter(0), context.get_numeric_parameter(1),
                    context.get_numeric_parameter(2), u);
       },
@@ -118,6 +148,17 @@ VirtualConstraintController::VirtualConstraintController(std::vector<VirtualCons
         *out = Eigen::VectorXd::Constant(1, ReadPhase(context));
       },
       phase_depends);
+  DeclareVectorOutputPort(
+      "reference", 2 * k,
+      [this, k](const LeafContext& context, Eigen::VectorXd* out) {
+        const Eigen::VectorXd& x = get_input_port(0).Eval(context);
+        Eigen::VectorXd q_ref, v_ref;
+        CalcReference(ReadPhase(context), ReadPhaseTime(context), x.head(n_), x.tail(n_), &q_ref,
+                      &v_ref);
+        out->resize(2 * k);
+        *out << q_ref, v_ref;
+      },
+      depends);
 
   for (const VirtualConstraintTransition& t : options.transitions) {
     POINCARE_THROW_UNLESS(t.from_phase >= 0 && t.from_phase < num_phases() && t.to_phase >= 0 &&
@@ -148,6 +189,43 @@ const InputPort& VirtualConstraintController::phase_input_port() const {
                         GetPathName(), "' keeps its own phase (kOwnLogic) and has no 'phase' "
                         "input.");
   return get_input_port(1);
+}
+
+const InputPort& VirtualConstraintController::phase_time_input_port() const {
+  POINCARE_THROW_UNLESS(phase_time_port_ >= 0,
+                        "VirtualConstraintController::phase_time_input_port(): system '",
+                        GetPathName(), "' does not track references in time and has no "
+                        "'phase_time' input (only kPidOnTimeReference has).");
+  return get_input_port(phase_time_port_);
+}
+
+Eigen::VectorXd VirtualConstraintController::ReadIntegral(const LeafContext& context) const {
+  if (integral_origin_group_ < 0) return context.get_continuous_state();
+  const Eigen::VectorXd& origin = context.get_discrete_state(integral_origin_group_);
+  if (origin[0] < 0.0) return context.get_continuous_state();  // before the first update
+  return context.get_continuous_state() - origin.tail(origin.size() - 1);
+}
+
+double VirtualConstraintController::ReadPhaseTime(const LeafContext& context) const {
+  return phase_time_port_ >= 0 ? get_input_port(phase_time_port_).Eval(context)[0] : 0.0;
+}
+
+void VirtualConstraintController::CalcReference(int phase, double phase_time_sec,
+                                                const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                const Eigen::Ref<const Eigen::VectorXd>& v,
+                                                Eigen::VectorXd* q_ref,
+                                                Eigen::VectorXd* v_ref) const {
+  const VirtualConstraint& c = phases_.at(phase);
+  double theta = 0.0, theta_dot = 0.0;
+  if (law_ == VirtualConstraintControlLaw::kPidOnTimeReference) {
+    theta_references_[phase](phase_time_sec, &theta, &theta_dot);
+  } else {
+    theta = c.theta_coefficients().dot(q);
+    theta_dot = c.theta_coefficients().dot(v);
+  }
+  Eigen::VectorXd dphi;
+  c.CalcConstraint(theta, q_ref, &dphi, nullptr);
+  *v_ref = dphi * theta_dot;
 }
 
 int VirtualConstraintController::ReadPhase(const LeafContext& context) const {
@@ -181,12 +259,28 @@ void VirtualConstraintController::SetPhase(Context* context, int phase) const {
       .SetDiscreteState(0, Eigen::VectorXd::Constant(1, phase));
 }
 
-void VirtualConstraintController::CalcTorque(int phase, const Eigen::Ref<const Eigen::VectorXd>& q,
+void VirtualConstraintController::CalcTorque(int phase, double phase_time_sec,
+                                             const Eigen::Ref<const Eigen::VectorXd>& q,
                                              const Eigen::Ref<const Eigen::VectorXd>& v,
                                              const Eigen::Ref<const Eigen::VectorXd>& integral,
                                              const Eigen::VectorXd& kp, const Eigen::VectorXd& kd,
                                              const Eigen::VectorXd& ki, Eigen::VectorXd* u) const {
   const VirtualConstraint& c = phases_.at(phase);
+  if (law_ == VirtualConstraintControlLaw::kPidOnTimeReference) {
+    Eigen::VectorXd q_ref, v_ref;
+    CalcReference(phase, phase_time_sec, q, v, &q_ref, &v_ref);
+    const Eigen::MatrixXd& S = c.selection_matrix();
+    const Eigen::VectorXd e = S * q - q_ref;
+    const Eigen::VectorXd edot = S * v - v_ref;
+    *u = -(pid_maps_[phase] *
+           (kp.cwiseProduct(e) + kd.cwiseProduct(edot) + ki.cwiseProduct(integral)));
+    if (!feedforward_.empty() && feedforward_[phase]) {
+      Eigen::VectorXd u_ff;
+      feedforward_[phase](phase_time_sec, &u_ff);
+      *u += u_ff;
+    }
+    return;
+  }
   const Eigen::VectorXd& cv = c.theta_coefficients();
   const double theta = cv.dot(q);
   const double theta_dot = cv.dot(v);
@@ -216,8 +310,15 @@ void VirtualConstraintController::CalcTorque(int phase, const Eigen::Ref<const E
 void VirtualConstraintController::DoCalcTimeDerivatives(const LeafContext& context,
                                                         Eigen::VectorXd* derivatives) const {
   const Eigen::VectorXd& x = get_input_port(0).Eval(context);
+  const int phase = ReadPhase(context);
+  if (law_ == VirtualConstraintControlLaw::kPidOnTimeReference) {
+    Eigen::VectorXd q_ref, v_ref;
+    CalcReference(phase, ReadPhaseTime(context), x.head(n_), x.tail(n_), &q_ref, &v_ref);
+    *derivatives = phases_[phase].selection_matrix() * x.head(n_) - q_ref;
+    return;
+  }
   Eigen::VectorXd y;
-  phases_[ReadPhase(context)].CalcOutput(x.head(n_), x.tail(n_), &y, nullptr);
+  phases_[phase].CalcOutput(x.head(n_), x.tail(n_), &y, nullptr);
   *derivatives = y;
 }
 

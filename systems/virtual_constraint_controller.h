@@ -19,6 +19,18 @@
 /// PID: u = -(S B)^-1 (Kp y + Ki int y + Kd y') (channel k acts on the actuator of the k-th
 /// constrained coordinate; S B must be invertible).
 ///
+/// PID on a reference in time (kPidOnTimeReference): each phase has a nominal solution
+/// theta*(t) of its reduced dynamics, t the time since the phase began (the `phase_time`
+/// input); the constrained coordinates track q_ref(t) = phi(theta*(t)) joint by joint:
+///     e = S q - phi(theta*),  e' = S v - phi'(theta*) theta*',
+///     u = u*(t) - (S B)^-1 (Kp e + Ki int e + Kd e'),
+/// with an optional feedforward u*(t) per phase (the nominal motion's torques).
+/// The measured theta does not enter the reference, so near the constraint
+/// e'' = S M^-1 B u + ..., and decentralised high-gain PD is stable when S M^-1 B has
+/// eigenvalues with positive real parts (the joint-space inverse inertia seen by the
+/// actuators; for a plant with B = [0; I] it is a principal block of M^-1, positive
+/// definite). The PID on y above sees J M^-1 B instead, J = S - phi' c^T, which need not be.
+///
 /// Units: SI (rad, rad/s, N m); gains Kp [1/s^2], Kd [1/s], Ki [1/s^3] for computed torque
 /// (they shape y''), Kp [N m/rad], Kd [N m s/rad], Ki [N m/(rad s)] for PID.
 
@@ -41,7 +53,14 @@ enum class VirtualConstraintControlLaw {
   kComputedTorque,
   /// PID on y alone (Appendix A.3); needs only B.
   kPid,
+  /// PID on the error against phi(theta*(t)), a nominal theta*(t) per phase in time (see
+  /// the file comment); needs only B, the references and the `phase_time` input.
+  kPidOnTimeReference,
 };
+
+/// theta*(t) and theta*'(t) of one phase at time t [s] since the phase began [rad, rad/s].
+using ThetaReference = std::function<void(double phase_time_sec, double* theta,
+                                          double* theta_dot)>;
 
 /// Where the controller's current phase comes from.
 enum class VirtualConstraintPhaseSource {
@@ -81,8 +100,18 @@ struct VirtualConstraintControllerOptions {
   VirtualConstraintPhaseSource phase_source = VirtualConstraintPhaseSource::kOwnLogic;
   /// The phase of a new context (kOwnLogic).
   int initial_phase = 0;
+  /// kInputPort: restart the Ki terms' integral whenever the `phase` input changes (checked
+  /// after every step and event; the integral state keeps running and its value at the
+  /// change is recorded in a discrete group, so the law sees int over the current phase).
+  bool restart_integral_on_input_phase_change = true;
   /// The switches of the own phase (kOwnLogic); none for a single-phase controller.
   std::vector<VirtualConstraintTransition> transitions;
+  /// kPidOnTimeReference: theta*(t) of each phase (one per phase, all set).
+  std::vector<ThetaReference> theta_references;
+  /// kPidOnTimeReference: optional feedforward torques u*(t) of each phase, added to the PID
+  /// (one per phase, or empty for none) [N m]; e.g. the inputs that the nominal motion
+  /// takes (ReducedDynamics::CalcConstrainedMotion()).
+  std::vector<std::function<void(double phase_time_sec, Eigen::VectorXd* u)>> feedforward;
 };
 
 /// A virtual-constraint controller for a plant with n coordinates and m actuators (see the
@@ -93,17 +122,26 @@ struct VirtualConstraintControllerOptions {
 /// input_ports:
 /// - state
 /// - phase (only with VirtualConstraintPhaseSource::kInputPort)
+/// - phase_time (only with kPidOnTimeReference)
 /// output_ports:
 /// - torque
 /// - output
 /// - phase
+/// - reference
 /// @endsystem
 ///
 /// - Ports: `state` (2n: q then v) from the plant. `phase` (1) with kInputPort. `torque` (m,
 ///   the actuator inputs u) depends directly on `state` and `phase`. `output` (2(n-1): y then
 ///   y') depends directly on them too. `phase` (1) is the current phase index.
-/// - State: continuous int y dt (n - 1 elements, "integral_y0" ...), zero by default, used by
-///   the Ki terms; discrete group 0 = the phase index (kOwnLogic only).
+///   `phase_time` (1) [s]: the time since the current phase began (kPidOnTimeReference).
+///   `reference` (2(n-1)): what the constrained coordinates are asked to follow and its
+///   rate, (S q_ref, S v_ref): phi(theta), phi'(theta) theta' at the measured theta, or
+///   phi(theta*(t)), phi'(theta*) theta*' for kPidOnTimeReference.
+/// - State: continuous int y dt (int e dt for kPidOnTimeReference; n - 1 elements,
+///   "integral_y0" ...), zero by default, used by the Ki terms; discrete group 0 = the phase
+///   index (kOwnLogic only); with kInputPort and restart_integral_on_input_phase_change, a
+///   group (last phase seen, the integral's value when it began) updated after every step
+///   and event, so that the law uses the integral over the current phase.
 /// - Parameters: `kp`, `kd`, `ki` (dim n - 1 each).
 /// - Guards: one per VirtualConstraintTransition, named after it; its reset sets the phase
 ///   (and zeroes the integral if asked). In other phases its function is a constant on the
@@ -132,6 +170,9 @@ class VirtualConstraintController final : public LeafSystem {
   const OutputPort& torque_output_port() const { return get_output_port(0); }
   const OutputPort& output_output_port() const { return get_output_port(1); }
   const OutputPort& phase_output_port() const { return get_output_port(2); }
+  const OutputPort& reference_output_port() const { return get_output_port(3); }
+  /// @throws std::exception unless the law is kPidOnTimeReference.
+  const InputPort& phase_time_input_port() const;
 
   /// The phase in `context` (the controller's, or a diagram's containing it).
   /// @throws std::exception if the phase input holds no valid phase index.
@@ -141,14 +182,22 @@ class VirtualConstraintController final : public LeafSystem {
   void SetPhase(Context* context, int phase) const;
 
   /// The torques u for plant state (q, v) in `phase` with integral z, without a context:
-  /// what the `torque` port computes. @param[out] u dim m.
-  void CalcTorque(int phase, const Eigen::Ref<const Eigen::VectorXd>& q,
+  /// what the `torque` port computes; `phase_time_sec` is used by kPidOnTimeReference only.
+  /// @param[out] u dim m.
+  void CalcTorque(int phase, double phase_time_sec, const Eigen::Ref<const Eigen::VectorXd>& q,
                   const Eigen::Ref<const Eigen::VectorXd>& v,
                   const Eigen::Ref<const Eigen::VectorXd>& integral, const Eigen::VectorXd& kp,
                   const Eigen::VectorXd& kd, const Eigen::VectorXd& ki, Eigen::VectorXd* u) const;
 
  private:
   int ReadPhase(const LeafContext& context) const;
+  // The reference (S q_ref, S v_ref) of `phase` at (q, v) and phase time.
+  void CalcReference(int phase, double phase_time_sec, const Eigen::Ref<const Eigen::VectorXd>& q,
+                     const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::VectorXd* q_ref,
+                     Eigen::VectorXd* v_ref) const;
+  double ReadPhaseTime(const LeafContext& context) const;
+  // The integral over the current phase (see restart_integral_on_input_phase_change).
+  Eigen::VectorXd ReadIntegral(const LeafContext& context) const;
   void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* derivatives) const final;
 
   std::vector<VirtualConstraint> phases_;
@@ -157,7 +206,11 @@ class VirtualConstraintController final : public LeafSystem {
   VirtualConstraintPhaseSource phase_source_;
   int n_ = 0;
   int m_ = 0;
-  std::vector<Eigen::MatrixXd> pid_maps_;  // (S B)^-1 per phase (kPid)
+  std::vector<Eigen::MatrixXd> pid_maps_;  // (S B)^-1 per phase (kPid, kPidOnTimeReference)
+  std::vector<ThetaReference> theta_references_;
+  std::vector<std::function<void(double, Eigen::VectorXd*)>> feedforward_;
+  int phase_time_port_ = -1;
+  int integral_origin_group_ = -1;  // (phase seen, integral at its start)
 };
 
 }  // namespace poincare

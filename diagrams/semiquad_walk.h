@@ -1,0 +1,122 @@
+#pragma once
+/// @file
+/// A walk of the SemiQuad walker (diagrams/semiquad_walker.h) and its report, the engine of
+/// `poincare simulate semiquad-walker` and of the walker's tests: how many steps it took,
+/// whether and why it fell, step length, step time and speed, the smallest normal force,
+/// the deviation from the nominal gait at each phase-4 to phase-1 switch, and the largest
+/// |I| (the integral of motion (2.8) of each phase's reduced dynamics, measured from the
+/// nominal start: the thesis's distance to the optimal trajectory, Figure 3.10) along the
+/// closed loop; and the step-to-step cycle by the limit-cycle finder.
+///
+/// A step is a full gait cycle, from one phase-4 to phase-1 switch (the back foot lands)
+/// to the next: both feet move forward once.
+///
+/// Units: SI (m, s, rad, rad/s, N).
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "poincare/analysis/limit_cycle_finder.h"
+#include "poincare/diagrams/semiquad_walker.h"
+#include "poincare/framework/json_writer.h"
+#include "poincare/framework/simulator.h"
+
+namespace poincare::diagrams {
+
+/// What SimulateSemiQuadWalk() runs.
+struct SemiQuadWalkOptions {
+  /// The diagram (controller, motors, double support). Default: the thesis's PID on the
+  /// joints against references in time (Appendix A.3), no motors.
+  SemiQuadWalkerOptions walker =
+      MakeSemiQuadWalkerOptions(VirtualConstraintControlLaw::kPidOnTimeReference);
+  /// Steps (phase-4 to phase-1 switches) to walk, >= 1.
+  int steps = 20;
+  /// A phase that lasts longer than this [s] counts as a fall (the robot is stuck).
+  double max_phase_duration_sec = 3.0;
+  /// theta must stay within each phase's nominal range widened by this [rad].
+  double theta_margin_rad = 0.3;
+  /// The simulator's tolerances (1e-8 by default: the deviations it reports are ~1e-6).
+  SimulatorOptions simulator{.integrator = {.relative_tolerance = 1e-8,
+                                            .absolute_tolerance = 1e-8}};
+  /// Compute the max |I| per phase (one quadrature pass per phase and step).
+  bool compute_integral_of_motion = true;
+  /// Keep the trajectory (every integration step and event) for WriteCsv().
+  bool record_trajectory = false;
+};
+
+/// One step's phase-4 to phase-1 switch.
+struct SemiQuadStepRecord {
+  int step = 0;                 ///< 1, 2, ...
+  double time_sec{};            ///< when the back foot landed [s]
+  double theta{};               ///< theta- at the switch [rad]
+  double theta_dot{};           ///< theta'- [rad/s]
+  double theta_deviation{};     ///< theta- minus the nominal phase-4 end (0.838108) [rad]
+  double theta_dot_deviation{}; ///< theta'- minus the nominal (2.51429) [rad/s]
+};
+
+/// The result of SimulateSemiQuadWalk().
+struct SemiQuadWalkReport {
+  std::string controller;  ///< "computed-torque", "pid", "pid-on-y"
+  bool motors = false;
+  std::string double_support;  ///< "kinematic" or "dynamic"
+  int steps_requested = 0;
+  int steps_completed = 0;
+  /// The walk ended early: a normal force <= 0, theta outside its phase's range, a phase
+  /// that did not end, a Zeno run or a simulator failure (fall_reason says which).
+  bool fell = false;
+  bool zeno = false;
+  std::string fall_reason;
+  /// One line: the simulator's message, or the fall with its time.
+  std::string message = "SimulateSemiQuadWalk() was not called.";
+  double final_time_sec{};
+  double step_length_m = -1.0;     ///< mean forward motion of the stance foot per step [m]
+  double step_time_sec = -1.0;     ///< mean time between phase-4 to phase-1 switches [s]
+  double speed_m_per_s = -1.0;     ///< step_length_m / step_time_sec
+  double min_normal_force_N{};     ///< over single support (stance foot) and double support
+                                   ///< (both feet, where modelled) [N]
+  std::array<double, 5> min_normal_force_by_mode_N{};  ///< phases 1-4, double support
+  std::array<double, 4> max_abs_integral{};            ///< per phase [rad^2/s^2]
+  std::vector<SemiQuadStepRecord> steps;
+  /// max |deviation(step k)| / max |deviation(step 1)| over (theta, theta'); <= 1 when the
+  /// deviation does not grow.
+  double deviation_growth = -1.0;
+
+  /// The recorded trajectory (record_trajectory): per sample the time, mode, q (5), v (5),
+  /// the reference of q2..q5 and its rate (8; in double support the path of q1..q3 and NaN),
+  /// the stance and rear ground reactions (f_x, f_z each).
+  std::vector<double> time_sec;
+  std::vector<Eigen::VectorXd> samples;
+  static std::vector<std::string> CsvColumns();
+
+  /// {"controller", "motors", "double_support", "steps_requested", "steps_completed",
+  /// "fell", "zeno", "fall_reason", "message", "final_time", "step_length", "step_time",
+  /// "speed", "min_normal_force", "min_normal_force_by_mode", "max_abs_integral" (phases
+  /// 1-4), "deviation_growth", "steps": [{"step", "time", "theta", "thetadot",
+  /// "theta_deviation", "thetadot_deviation"}]}.
+  JsonValue ToJson() const;
+  /// @throws std::exception if nothing was recorded or the file cannot be written.
+  void WriteCsv(const std::string& path) const;
+};
+
+/// "computed-torque", "pid" (kPidOnTimeReference) or "pid-on-y" (kPid).
+const char* SemiQuadControllerName(VirtualConstraintControlLaw law);
+
+/// Walks options.steps steps from the phase-3 start at rest (B.7) and reports. Expected
+/// failures (a fall) are in the report, not thrown. Cost: about one second of CPU per
+/// 3-4 steps at the default tolerances.
+/// @throws std::exception if the options are invalid (steps < 1, a duration <= 0).
+SemiQuadWalkReport SimulateSemiQuadWalk(const SemiQuadWalkOptions& options = {});
+
+/// The step-to-step cycle: a fixed point of the return map on the phase-4 to phase-1 guard
+/// ("semiquad/phase4_to_phase1", after its reset), in the coordinates q1..q5 (v = 0 there
+/// with SemiQuadLandingVelocity::kStop; with kCarry v1..v5 too). The controller's integral
+/// restarts at each switch and is not a coordinate. Warm-up: one step from the phase-3
+/// start. Cost: 1 + 2 x (number of coordinates) simulations of a step per iteration.
+LimitCycleFinderOptions MakeSemiQuadStepToStepFinderOptions(const SemiQuadWalker& walker);
+/// A context of walker.get_diagram() at the phase-3 start at rest (the walks' start).
+std::unique_ptr<Context> MakeSemiQuadWalkStartContext(const SemiQuadWalker& walker);
+
+}  // namespace poincare::diagrams

@@ -8,6 +8,7 @@ reset (16) k <- k_b - k_s sin(2 pi phi_other). Integration: solve_ivp's RK45 (Do
 5(4)) with terminal events, restarted at each event.
 
   hoppers_scipy.py simulate [--duration 100] [--repeats 3] [--events FILE]
+                            [--method DOP853 --tolerance 3e-14]   (a reference run)
   hoppers_scipy.py limit-cycle [--repeats 1]
 
 Each prints one JSON object. Times are of the solve alone (the interpreter's start and the
@@ -26,6 +27,7 @@ from scipy.optimize import least_squares
 OMEGA, BETA, GRAVITY = 6.0, 0.1, 9.81
 K_B, K_S = -2.0, 0.1
 RTOL = ATOL = 1e-12
+METHOD = "RK45"
 FLIGHT, COMPRESSION, DECOMPRESSION = 0, 1, 2
 THETA_L = math.atan2(1.0, BETA)
 A = (math.pi - THETA_L) * math.exp(-BETA * math.pi) / OMEGA
@@ -116,7 +118,7 @@ def run(h, t0, y0, t_end, stop_at_bottom_of=None, bottoms=None):
     Returns (t, y, stopped)."""
     t, y = t0, np.array(y0, dtype=float)
     while t < t_end:
-        sol = solve_ivp(h.rhs, (t, t_end), y, method="RK45", rtol=RTOL, atol=ATOL,
+        sol = solve_ivp(h.rhs, (t, t_end), y, method=METHOD, rtol=RTOL, atol=ATOL,
                         events=h.events())
         if sol.status != 1:
             if sol.status < 0:
@@ -253,7 +255,11 @@ def main():
     p.add_argument("--duration", type=float, default=100.0)
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--events", default="")
+    p.add_argument("--method", default="RK45")
+    p.add_argument("--tolerance", type=float, default=1e-12)
     args = p.parse_args()
+    global METHOD, RTOL, ATOL
+    METHOD, RTOL, ATOL = args.method, args.tolerance, args.tolerance
     if args.command == "simulate":
         simulate(args)
     else:

@@ -112,6 +112,17 @@ def main():
     print()
     print("ratio: peer / poincare, except 'overhead' rows: poincare / hand-written.")
 
+    reference = bottoms(folder, "bottoms_reference.csv")
+    if reference is not None:
+        print()
+        print("Bottom times against a reference (SciPy DOP853, tolerances 3e-14), max |dt| [s]:")
+        for label, name in (("poincare", "bottoms_poincare.csv"), ("SciPy RK45", "bottoms_scipy.csv"),
+                            ("Octave, polished events", "bottoms_octave_polished.csv"),
+                            ("Octave, its own events", "bottoms_octave.csv")):
+            c = compare(reference, bottoms(folder, name))
+            if c is not None:
+                print("- %s: %.1e (%d/%d bottoms; first %.1e)" % ((label,) + c))
+
     ring = load(folder, "ring.json")
     if ring:
         print()

@@ -62,6 +62,9 @@ echo "peers: coupled hoppers (C++)" >&2
 echo "peers: coupled hoppers (SciPy)" >&2
 "$py" "$here/hoppers_scipy.py" simulate --repeats "$r_py" --events "$out/bottoms_scipy.csv" \
     > "$out/hoppers_scipy.json"
+echo "peers: coupled hoppers, reference (SciPy DOP853, tolerances 3e-14)" >&2
+"$py" "$here/hoppers_scipy.py" simulate --repeats 1 --method DOP853 --tolerance 3e-14 \
+    --events "$out/bottoms_reference.csv" > "$out/hoppers_reference.json"
 echo "peers: coupled hoppers (Octave, its own event location)" >&2
 (cd "$here" && "${octave_cmd[@]}" hoppers_ode45.m 100 "$r_oct" "$out/bottoms_octave.csv" plain) \
     2>/dev/null | grep '^{' > "$out/hoppers_octave.json"

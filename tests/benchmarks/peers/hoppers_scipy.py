@@ -34,6 +34,7 @@ A = (math.pi - THETA_L) * math.exp(-BETA * math.pi) / OMEGA
 B = 2.0 * OMEGA * math.sqrt(1.0 + BETA * BETA) * math.exp(BETA * THETA_L) / GRAVITY
 C = THETA_L / OMEGA
 BELOW_ONE = 1.0 - 2.0 ** -53
+STEPS = [0]  # integration steps taken, over all solve_ivp calls
 
 
 def period(k, x_b):
@@ -120,6 +121,7 @@ def run(h, t0, y0, t_end, stop_at_bottom_of=None, bottoms=None):
     while t < t_end:
         sol = solve_ivp(h.rhs, (t, t_end), y, method=METHOD, rtol=RTOL, atol=ATOL,
                         events=h.events())
+        STEPS[0] += len(sol.t) - 1
         if sol.status != 1:
             if sol.status < 0:
                 raise RuntimeError(sol.message)
@@ -148,6 +150,7 @@ def simulate(args):
     for _ in range(args.repeats):
         h, y0 = default_hoppers()
         bottoms = []
+        STEPS[0] = 0
         start, start_cpu = time.perf_counter(), time.process_time()
         run(h, 0.0, y0, args.duration, bottoms=bottoms)
         best = min(best, time.perf_counter() - start)
@@ -156,7 +159,8 @@ def simulate(args):
         with open(args.events, "w") as f:
             for name, t in bottoms:
                 f.write("%s,%.17g\n" % (name, t))
-    print(json.dumps({"scipy_sec": best, "scipy_cpu_sec": best_cpu, "bottoms": len(bottoms), "scipy": scipy.__version__,
+    print(json.dumps({"scipy_sec": best, "scipy_cpu_sec": best_cpu, "bottoms": len(bottoms),
+                      "steps": STEPS[0], "scipy": scipy.__version__,
                       "numpy": np.__version__}))
 
 

@@ -104,7 +104,7 @@ def main():
             ">= 30x", lambda r: r >= 30)
 
     header = ["what", "poincare [ms CPU]", "peer", "peer [ms CPU]", "ratio", "ratio (wall)",
-              "event times: max |dt| vs poincare [s]", "goal", "met"]
+              "bottom times: max abs(dt) vs poincare [s]", "goal", "met"]
     print("| " + " | ".join(header) + " |")
     print("|" + "---|" * len(header))
     for r in rows:
@@ -112,10 +112,19 @@ def main():
     print()
     print("ratio: peer / poincare, except 'overhead' rows: poincare / hand-written.")
 
+    steps = []
+    if h:
+        steps.append("poincare %d (the hand-written loop %d)" % (h["poincare_steps"], h["hand_steps"]))
+    for label, r, key in (("SciPy", sp, "scipy_cpu_sec"), ("Octave", oc, "octave_cpu_sec")):
+        if r and r.get("steps"):
+            steps.append("%s %d (%.0f us CPU a step)" % (label, r["steps"], 1e6 * r[key] / r["steps"]))
+    if steps:
+        print()
+        print("Integration steps for the hoppers' 100 s: " + ", ".join(steps) + ".")
     reference = bottoms(folder, "bottoms_reference.csv")
     if reference is not None:
         print()
-        print("Bottom times against a reference (SciPy DOP853, tolerances 3e-14), max |dt| [s]:")
+        print("Bottom times against a reference (SciPy DOP853, tolerances 3e-14), max abs(dt) [s]:")
         for label, name in (("poincare", "bottoms_poincare.csv"), ("SciPy RK45", "bottoms_scipy.csv"),
                             ("Octave, polished events", "bottoms_octave_polished.csv"),
                             ("Octave, its own events", "bottoms_octave.csv")):
@@ -128,7 +137,7 @@ def main():
         print()
         hdr = ["oscillators", "blocks", "simulated [s]", "poincare [sim s / CPU s]",
                "poincare [sim s / wall s]", "hand-written [sim s / CPU s]", "overhead (CPU)",
-               "poincare per block and derivative [ns CPU]", "steps", "max |x - x_hand|"]
+               "poincare per block and derivative [ns CPU]", "steps", "max abs(x - x_hand)"]
         print("| " + " | ".join(hdr) + " |")
         print("|" + "---|" * len(hdr))
         for r in ring["rings"]:

@@ -329,4 +329,28 @@ TransversePredictionCheck CheckSemiQuadLinearPrediction(const SemiQuadTransverse
   return check;
 }
 
+SemiQuadPushResponse SimulateSemiQuadPush(const SemiQuadTransverseStudy& study,
+                                          SemiQuadTransverseControl control,
+                                          double velocity_scale, int steps) {
+  const TransverseLinearization& lin = *study.linearization;
+  SemiQuadTransverseLoop loop = MakeSemiQuadTransverseLoop(study, control);
+  const TransverseCoefficients mid = lin.CalcCoefficientsInPhase(3, 0.5 * lin.phase_duration_sec(3));
+  loop.plant->SetState(loop.context.get(), 3, mid.q, velocity_scale * mid.v);
+  Eigen::VectorXd q_star;
+  study.gait.constraints[0].CalcConfiguration(study.gait.theta_start[0], &q_star, nullptr, nullptr);
+  Simulator simulator(*loop.diagram, std::move(loop.context),
+                      {.integrator = {.relative_tolerance = 1e-10, .absolute_tolerance = 1e-10}});
+  simulator.StopAtGuard("plant/phase4_to_phase1", steps);
+  const SimulatorStatus status = simulator.AdvanceTo(2.0 * steps * lin.period_sec());
+  SemiQuadPushResponse response;
+  response.message = status.FormatMessage();
+  for (const EventRecord& e : simulator.get_event_log().records()) {
+    if (e.guard_name != "phase4_to_phase1") continue;
+    response.landing_errors.push_back((e.state_after.head(5) - q_star).cwiseAbs().maxCoeff());
+  }
+  response.completed = static_cast<int>(response.landing_errors.size()) == steps;
+  response.recovered = response.completed && response.landing_errors.back() < 1e-3;
+  return response;
+}
+
 }  // namespace poincare

@@ -196,4 +196,20 @@ TransversePredictionCheck CheckSemiQuadLinearPrediction(const SemiQuadTransverse
                                                         const Eigen::VectorXd& direction,
                                                         double eps, double duration_sec);
 
+/// A push in the middle of phase 4 (the back leg's swing): the nominal state there with every
+/// velocity scaled by `velocity_scale`, then `steps` full steps of the closed loop.
+struct SemiQuadPushResponse {
+  /// The run made `steps` landings at the end of phase 4 within 2 steps' time each.
+  bool completed = false;
+  /// |q - q*|_inf [rad] after each phase-4 landing (q* the orbit's phase-1 start).
+  std::vector<double> landing_errors;
+  /// completed and the last landing error below 1e-3 rad.
+  bool recovered = false;
+  /// How the run ended (the simulator's status).
+  std::string message;
+};
+SemiQuadPushResponse SimulateSemiQuadPush(const SemiQuadTransverseStudy& study,
+                                          SemiQuadTransverseControl control,
+                                          double velocity_scale, int steps);
+
 }  // namespace poincare

@@ -61,5 +61,52 @@ TEST(SemiQuadTransverseTest, LinearPredictionErrorIsSecondOrderInTheAmplitude) {
   EXPECT_LT(ratios[2], 1e-2);
 }
 
+TEST(SemiQuadTransverseTest, RiccatiSolutionIsPeriodicSymmetricAndPositiveDefiniteOnTheArcs) {
+  const PeriodicRiccatiSummary& summary = Study().riccati->summary();
+  ASSERT_TRUE(summary.converged) << summary.message;
+  // The brief's requirement: periodic to 1e-8 (the fixed point is reached in two sweeps: the
+  // landings stop the robot, so the closed-loop monodromy is nearly zero).
+  EXPECT_LT(summary.periodicity_error, 1e-8);
+  EXPECT_LT(summary.symmetry_error, 1e-10);  // measured 4.9e-12: rounding on entries up to 3.4e6
+  // P- = eta^T P+ eta just before a landing has the rank of eta (the velocities are zeroed:
+  // at most 5 of 9), so P is only semidefinite at those two instants; on every open arc it is
+  // positive definite (Q > 0 integrated backward). Checked at 20 interior times per arc.
+  const TransverseLinearization& lin = *Study().linearization;
+  for (int j = 0; j < 4; ++j) {
+    for (int k = 1; k < 20; ++k) {
+      const Eigen::MatrixXd P = Study().riccati->CalcCostToGo(j, lin.phase_duration_sec(j) * k / 20.0);
+      EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues().minCoeff(), 0.0)
+          << "phase " << j + 1 << ", sample " << k;
+    }
+  }
+  EXPECT_LT(summary.min_eigenvalue, 1e-9);  // the semidefinite instants are among the samples
+}
+
+TEST(SemiQuadTransverseTest, StepMultipliersOfBothClosedLoopsAreBelowOne) {
+  // The limit-cycle finder on the closed loops, section after the phase-4 landing (q1..q5).
+  // Both are far below 1: the landings stop the robot (v+ = 0), so only the landing pose
+  // carries an error to the next step, and PD on y holds the poses already. Numbers of
+  // docs/transverse_linearization.md, section 5: spectral radius 4.3e-8 (PD), 6.0e-7 (LQR).
+  for (const auto control :
+       {SemiQuadTransverseControl::kPdOnY, SemiQuadTransverseControl::kTransverseLqr}) {
+    const SemiQuadTransverseLoop loop = MakeSemiQuadTransverseLoop(Study(), control);
+    const LimitCycleSummary cycle = FindLimitCycle(*loop.diagram, *loop.context, loop.finder);
+    ASSERT_TRUE(cycle.converged) << cycle.message;
+    EXPECT_NEAR(cycle.period_sec, Study().linearization->period_sec(), 1e-8);
+    EXPECT_LT(cycle.spectral_radius, 1e-5);
+  }
+}
+
+TEST(SemiQuadTransverseTest, BothControllersRecoverFromAStopInPhaseFour) {
+  // Every velocity set to zero in the middle of the back leg's swing: the pose lifts the
+  // robot again by gravity (phase 4 starts from rest on the orbit too), and the next landing
+  // stops it, so both controllers are back on the orbit (to 1e-3 rad) after 2 steps.
+  for (const auto control :
+       {SemiQuadTransverseControl::kPdOnY, SemiQuadTransverseControl::kTransverseLqr}) {
+    const SemiQuadPushResponse r = SimulateSemiQuadPush(Study(), control, 0.0, 2);
+    EXPECT_TRUE(r.recovered) << r.message;
+  }
+}
+
 }  // namespace
 }  // namespace poincare

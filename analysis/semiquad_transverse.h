@@ -156,8 +156,9 @@ struct SemiQuadTransverseStudy {
   TransverseGainFunction MakeGain(SemiQuadTransverseControl control) const;
 };
 
-/// Builds the study. Cost: the linearization (four arcs) and the Riccati solve (a few
-/// backward sweeps of 164 equations over the 2.58 s period): about a second in Release.
+/// Builds the study. Cost: the linearization (four arcs, under a second) and the Riccati
+/// solve (two backward sweeps of 164 equations over the 2.59 s period, each right-hand side
+/// 40 evaluations of M, C v, G by central differences): 10-20 s in Release.
 /// @throws std::exception if the orbit or the linearization cannot be built.
 std::unique_ptr<SemiQuadTransverseStudy> MakeSemiQuadTransverseStudy(
     const SemiQuadTransverseStudyOptions& options = {});

@@ -48,7 +48,7 @@ fi
 echo "peers: building peer_comparison (Release) in $build_dir" >&2
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPOINCARE_BUILD_TESTS=ON \
       -DPOINCARE_BUILD_BENCHMARKS=ON -DPOINCARE_BUILD_EXAMPLES=OFF >/dev/null
-cmake --build "$build_dir" -j "$jobs" --target peer_comparison >/dev/null
+cmake --build "$build_dir" -j "$jobs" --target peer_comparison >&2
 cpp="$build_dir/tests/benchmarks/peer_comparison"
 py=/usr/bin/python3
 octave_cmd=(octave --no-gui --no-window-system --quiet --norc)

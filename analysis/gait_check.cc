@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "poincare/analysis/multibody_manipulator.h"
+#include "poincare/diagrams/semiquad_walker.h"
 #include "poincare/framework/error.h"
 
 namespace poincare {
@@ -88,12 +89,7 @@ std::string DescribeSemiQuadInertiaReading(const models::SemiQuadOptions& option
 }
 
 VirtualConstraint MakeSemiQuadGaitConstraint(const SemiQuadGaitPhase& phase) {
-  std::vector<ConstraintCurve> curves;
-  for (int i = 0; i < 4; ++i) {
-    curves.push_back(ConstraintCurve::Linear(phase.theta_begin_rad, phase.theta_end_rad,
-                                             phase.phi_begin_rad[i], phase.phi_end_rad[i]));
-  }
-  return VirtualConstraint::MakeWithThetaCoordinate(5, 0, std::move(curves));
+  return diagrams::MakeSemiQuadPhaseConstraint(phase);
 }
 
 ReducedDynamics MakeSemiQuadReducedDynamics(const MultibodyModel& model,

@@ -13,7 +13,6 @@
 #include "poincare/framework/diagram_builder.h"
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
-#include "poincare/analysis/gait_check.h"
 #include "poincare/models/semiquad_motors.h"
 #include "poincare/systems/context_lookup.h"
 #include "poincare/systems/dc_motor.h"
@@ -142,7 +141,12 @@ void CalcSemiQuadDoubleSupportDynamics(const ManipulatorDynamics& dynamics,
 }
 
 VirtualConstraint MakeSemiQuadPhaseConstraint(const models::SemiQuadGaitPhase& phase) {
-  return MakeSemiQuadGaitConstraint(phase);
+  std::vector<ConstraintCurve> curves;
+  for (int i = 0; i < 4; ++i) {
+    curves.push_back(ConstraintCurve::Linear(phase.theta_begin_rad, phase.theta_end_rad,
+                                             phase.phi_begin_rad[i], phase.phi_end_rad[i]));
+  }
+  return VirtualConstraint::MakeWithThetaCoordinate(5, 0, std::move(curves));
 }
 
 SemiQuadWalkerPlant::~SemiQuadWalkerPlant() = default;
@@ -522,46 +526,6 @@ void SemiQuadNominalPhase::EvaluateTorque(double t, Eigen::VectorXd* u) const {
   *u = (1 - s) * torque_[k] + s * torque_[k + 1];
 }
 
-std::vector<SemiQuadNominalPhase> MakeSemiQuadNominalPhases(const MultibodyModel& model,
-                                                            double sample_period_sec) {
-  // Phase 3 from rest at (B.7), 4 from its rest, 1 from rest at (B.1), 2 from its rest
-  // (docs/semiquad_gait.md, "How the gait check runs the gait").
-  std::vector<SemiQuadNominalPhase> out(4);
-  double theta0 = models::GetSemiQuadGaitPhase(3).theta_begin_rad;
-  for (int k : {3, 4, 1, 2}) {
-    if (k == 1) theta0 = models::GetSemiQuadGaitPhase(1).theta_begin_rad;
-    const ReducedDynamics dynamics =
-        MakeSemiQuadReducedDynamics(model, models::GetSemiQuadGaitPhase(k));
-    ReducedSimulationOptions options;
-    options.sample_period_sec = sample_period_sec;
-    options.max_duration_sec = 5.0;
-    options.stop_at_rest = k == 1 || k == 3;
-    if (!options.stop_at_rest)
-      options.switching_function = [](const Eigen::VectorXd& q) {
-        return models::CalcSemiQuadSwingFootHeight(ToSemiQuad(q));
-      };
-    const ReducedTrajectory r = SimulateReducedDynamics(dynamics, theta0, 0.0, options);
-    const auto expected = options.stop_at_rest ? ReducedTrajectory::Ending::kRest
-                                               : ReducedTrajectory::Ending::kSwitchingSurface;
-    POINCARE_THROW_UNLESS(r.ending == expected, "MakeSemiQuadNominalPhases(): phase ", k,
-                          " did not end as designed: ", r.message);
-    std::vector<double> t, th, thd, thdd;
-    std::vector<Eigen::VectorXd> u;
-    for (std::size_t i = 0; i < r.time_sec.size(); ++i) {
-      if (!t.empty() && r.time_sec[i] - r.time_sec[0] <= t.back()) continue;
-      t.push_back(r.time_sec[i] - r.time_sec[0]);
-      th.push_back(r.theta[i]);
-      thd.push_back(r.theta_dot[i]);
-      thdd.push_back(dynamics.CalcThetaDDot(r.theta[i], r.theta_dot[i]));
-      u.push_back(dynamics.CalcConstrainedMotion(r.theta[i], r.theta_dot[i]).actuator_input);
-    }
-    out[k - 1] = SemiQuadNominalPhase(k, std::move(t), std::move(th), std::move(thd),
-                                      std::move(thdd), std::move(u));
-    theta0 = r.theta_end;
-  }
-  return out;
-}
-
 // ---------------------------------------------------------------------------------------
 
 SemiQuadDoubleSupportController::SemiQuadDoubleSupportController(const SemiQuadWalkerPlant& plant,
@@ -688,7 +652,17 @@ SemiQuadWalker::SemiQuadWalker(const SemiQuadWalkerOptions& options) : options_(
   DiagramBuilder builder;
   plant_ = builder.AddNamedSystem("semiquad",
                                   std::make_unique<SemiQuadWalkerPlant>(options.model, options.plant));
-  nominal_ = MakeSemiQuadNominalPhases(plant_->model());
+  const std::vector<SemiQuadNominalPhase>& nominal_phases = options_.nominal_phases;
+  if (options.law == VirtualConstraintControlLaw::kPidOnTimeReference) {
+    bool phases_1_to_4 = nominal_phases.size() == 4;
+    for (std::size_t k = 0; phases_1_to_4 && k < 4; ++k)
+      phases_1_to_4 = nominal_phases[k].phase() == static_cast<int>(k) + 1;
+    POINCARE_THROW_UNLESS(phases_1_to_4, "SemiQuadWalker::SemiQuadWalker(): the law "
+                          "kPidOnTimeReference follows references in time and needs "
+                          "SemiQuadWalkerOptions::nominal_phases = phases 1..4 (", nominal_phases.size(),
+                          " given); MakeSemiQuadNominalPhases() (the analysis layer, semiquad_walk.h) "
+                          "computes them.");
+  }
   std::vector<VirtualConstraint> phases;
   for (int k = 1; k <= 4; ++k) phases.push_back(MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(k)));
   phases.push_back(MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(3)));  // double support
@@ -700,20 +674,20 @@ SemiQuadWalker::SemiQuadWalker(const SemiQuadWalkerOptions& options) : options_(
   c.phase_source = VirtualConstraintPhaseSource::kInputPort;
   if (options.law == VirtualConstraintControlLaw::kPidOnTimeReference) {
     for (int k = 0; k < 4; ++k) {
-      const SemiQuadNominalPhase* nominal = &nominal_[k];
+      const SemiQuadNominalPhase* nominal = &nominal_phases[k];
       c.theta_references.push_back([nominal](double t, double* theta, double* theta_dot) {
         nominal->Evaluate(t, theta, theta_dot);
       });
     }
     // The double support's slot: hold the phase-3 start (its torque is not used there).
-    const double theta3 = nominal_[2].theta_start();
+    const double theta3 = nominal_phases[2].theta_start();
     c.theta_references.push_back([theta3](double, double* theta, double* theta_dot) {
       *theta = theta3;
       *theta_dot = 0.0;
     });
     if (options.feedforward) {
       for (int k = 0; k < 5; ++k) {
-        const SemiQuadNominalPhase* nominal = &nominal_[k == 4 ? 2 : k];
+        const SemiQuadNominalPhase* nominal = &nominal_phases[k == 4 ? 2 : k];
         c.feedforward.push_back(
             [nominal](double t, Eigen::VectorXd* u) { nominal->EvaluateTorque(t, u); });
       }

@@ -214,14 +214,6 @@ class SemiQuadNominalPhase {
   std::vector<Eigen::VectorXd> torque_;
 };
 
-/// The nominal phases of the Appendix B gait on `model` (phases 1..4 in this order): phase
-/// 3 from rest at 0.35 (B.7) to rest, phase 4 from there to the foot contact (3.4), phase 1
-/// from rest at 2.7900 (B.1) to rest, phase 2 from there to the foot contact; the readings
-/// of docs/semiquad_gait.md. Sampled every `sample_period_sec` [s].
-/// @throws std::exception if a phase does not end as designed within 5 s.
-std::vector<SemiQuadNominalPhase> MakeSemiQuadNominalPhases(const MultibodyModel& model,
-                                                            double sample_period_sec = 1e-3);
-
 /// The controller of the double support (SemiQuadDoubleSupport::kDynamic): computed torque
 /// on the constrained dynamics with PD, designed in docs/semiquad_gait.md. In the other
 /// modes it passes the single-support controller's torque through.
@@ -305,8 +297,8 @@ struct SemiQuadWalkerOptions {
   /// 400 y = 0 (a double pole at -20 1/s) [1/s^2, 1/s^3, 1/s].
   /// - kPidOnTimeReference: the thesis's PID (Appendix A.3: kp = 800, ki = 0.1, kd = 10
   ///   [N m/rad, N m/(rad s), N m s/rad]) on each joint's error against phi(theta*(t)),
-  ///   theta*(t) the phase's nominal solution (MakeSemiQuadNominalPhases()), restarted at
-  ///   each mode switch: it walks (docs/semiquad_gait.md).
+  ///   theta*(t) the phase's nominal solution (nominal_phases), restarted at each mode
+  ///   switch: it walks (docs/semiquad_gait.md).
   /// - kPid: the same PID on y = q_a - phi(theta) at the measured theta. Unstable on this
   ///   model: with u = -(Kp y + Kd y'), y'' = -N (Kp y + Kd y') + ..., and N = J M^-1 B has
   ///   eigenvalues -17.9 and -0.27 at the phase-3 start (a complex pair with real part
@@ -319,6 +311,10 @@ struct SemiQuadWalkerOptions {
   /// them P = 800 must build a 0.045 rad error to hold the stance hip's 36 N m, and the
   /// robot falls in the first step (docs/semiquad_gait.md).
   bool feedforward = true;
+  /// kPidOnTimeReference: the nominal solutions of phases 1..4 (index k - 1), required with
+  /// that law; the analysis layer computes them from the reduced dynamics
+  /// (MakeSemiQuadNominalPhases() in semiquad_walk.h). Unused by the other laws.
+  std::vector<SemiQuadNominalPhase> nominal_phases;
   /// The double-support controller's PD on q1..q3 (kDynamic): a double pole at -20 1/s.
   double double_support_kp = 400.0;  ///< [1/s^2]
   double double_support_kd = 40.0;   ///< [1/s]
@@ -338,6 +334,8 @@ SemiQuadWalkerOptions MakeSemiQuadWalkerOptions(VirtualConstraintControlLaw law,
 /// -> (DC motors) -> plant (torque).
 class SemiQuadWalker {
  public:
+  /// @throws std::exception if options.law is kPidOnTimeReference and
+  ///         options.nominal_phases is not phases 1..4 in this order.
   explicit SemiQuadWalker(const SemiQuadWalkerOptions& options = {});
   SemiQuadWalker(const SemiQuadWalker&) = delete;
   SemiQuadWalker& operator=(const SemiQuadWalker&) = delete;
@@ -350,8 +348,10 @@ class SemiQuadWalker {
     return *double_support_;
   }
   const SemiQuadWalkerOptions& options() const { return options_; }
-  /// The nominal phases 1..4 (index k - 1), as MakeSemiQuadNominalPhases() gives them.
-  const std::vector<SemiQuadNominalPhase>& nominal_phases() const { return nominal_; }
+  /// The nominal phases 1..4 (index k - 1) of the options (empty if none were given).
+  const std::vector<SemiQuadNominalPhase>& nominal_phases() const {
+    return options_.nominal_phases;
+  }
 
   /// Puts the robot at the start of gait phase `phase` (1..4) on that phase's constraint at
   /// (theta, theta'), in `root` (a context of get_diagram()).
@@ -360,7 +360,6 @@ class SemiQuadWalker {
 
  private:
   SemiQuadWalkerOptions options_;
-  std::vector<SemiQuadNominalPhase> nominal_;
   std::unique_ptr<Diagram> diagram_;
   SemiQuadWalkerPlant* plant_ = nullptr;
   VirtualConstraintController* controller_ = nullptr;

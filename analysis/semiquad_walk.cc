@@ -1,16 +1,27 @@
-#include "poincare/diagrams/semiquad_walk.h"
+#include "poincare/analysis/semiquad_walk.h"
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "poincare/analysis/gait_check.h"
 #include "poincare/analysis/reduced_dynamics.h"
 #include "poincare/framework/error.h"
 
-namespace poincare::diagrams {
+namespace poincare {
+
+using diagrams::CalcSemiQuadSwingFootKinematics;
+using diagrams::SemiQuadDoubleSupport;
+using diagrams::SemiQuadLandingVelocity;
+using diagrams::SemiQuadNominalPhase;
+using diagrams::SemiQuadWalker;
+using diagrams::SemiQuadWalkerMode;
+using diagrams::SemiQuadWalkerOptions;
+using diagrams::SemiQuadWalkerPlant;
+
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -52,6 +63,63 @@ double MaxAbsIntegral(const ReducedDynamics& dynamics, double theta0, bool incre
 
 }  // namespace
 
+std::vector<SemiQuadNominalPhase> MakeSemiQuadNominalPhases(const MultibodyModel& model,
+                                                            double sample_period_sec) {
+  // Phase 3 from rest at (B.7), 4 from its rest, 1 from rest at (B.1), 2 from its rest
+  // (docs/semiquad_gait.md, "How the gait check runs the gait").
+  std::vector<SemiQuadNominalPhase> out(4);
+  double theta0 = models::GetSemiQuadGaitPhase(3).theta_begin_rad;
+  for (int k : {3, 4, 1, 2}) {
+    if (k == 1) theta0 = models::GetSemiQuadGaitPhase(1).theta_begin_rad;
+    const ReducedDynamics dynamics =
+        MakeSemiQuadReducedDynamics(model, models::GetSemiQuadGaitPhase(k));
+    ReducedSimulationOptions options;
+    options.sample_period_sec = sample_period_sec;
+    options.max_duration_sec = 5.0;
+    options.stop_at_rest = k == 1 || k == 3;
+    if (!options.stop_at_rest)
+      options.switching_function = [](const Eigen::VectorXd& q) {
+        return models::CalcSemiQuadSwingFootHeight(q.head<5>());
+      };
+    const ReducedTrajectory r = SimulateReducedDynamics(dynamics, theta0, 0.0, options);
+    const auto expected = options.stop_at_rest ? ReducedTrajectory::Ending::kRest
+                                               : ReducedTrajectory::Ending::kSwitchingSurface;
+    POINCARE_THROW_UNLESS(r.ending == expected, "MakeSemiQuadNominalPhases(): phase ", k,
+                          " did not end as designed: ", r.message);
+    std::vector<double> t, th, thd, thdd;
+    std::vector<Eigen::VectorXd> u;
+    for (std::size_t i = 0; i < r.time_sec.size(); ++i) {
+      if (!t.empty() && r.time_sec[i] - r.time_sec[0] <= t.back()) continue;
+      t.push_back(r.time_sec[i] - r.time_sec[0]);
+      th.push_back(r.theta[i]);
+      thd.push_back(r.theta_dot[i]);
+      thdd.push_back(dynamics.CalcThetaDDot(r.theta[i], r.theta_dot[i]));
+      u.push_back(dynamics.CalcConstrainedMotion(r.theta[i], r.theta_dot[i]).actuator_input);
+    }
+    out[k - 1] = SemiQuadNominalPhase(k, std::move(t), std::move(th), std::move(thd),
+                                      std::move(thdd), std::move(u));
+    theta0 = r.theta_end;
+  }
+  return out;
+}
+
+void AddSemiQuadNominalPhases(SemiQuadWalkerOptions* options) {
+  if (!options->nominal_phases.empty()) return;
+  const SemiQuadWalkerPlant plant(options->model, options->plant);
+  options->nominal_phases = MakeSemiQuadNominalPhases(plant.model());
+}
+
+SemiQuadWalkerOptions MakeSemiQuadWalkerOptionsWithNominalPhases(VirtualConstraintControlLaw law,
+                                                                 bool motors) {
+  SemiQuadWalkerOptions options = diagrams::MakeSemiQuadWalkerOptions(law, motors);
+  AddSemiQuadNominalPhases(&options);
+  return options;
+}
+
+std::unique_ptr<SemiQuadWalker> MakeSemiQuadWalker(VirtualConstraintControlLaw law, bool motors) {
+  return std::make_unique<SemiQuadWalker>(MakeSemiQuadWalkerOptionsWithNominalPhases(law, motors));
+}
+
 const char* SemiQuadControllerName(VirtualConstraintControlLaw law) {
   switch (law) {
     case VirtualConstraintControlLaw::kComputedTorque: return "computed-torque";
@@ -85,7 +153,9 @@ SemiQuadWalkReport SimulateSemiQuadWalk(const SemiQuadWalkOptions& options) {
                         ": max_phase_duration_sec = ", options.max_phase_duration_sec,
                         " and theta_margin_rad = ", options.theta_margin_rad,
                         "; expected both > 0 [s], [rad].");
-  const SemiQuadWalker walker(options.walker);
+  SemiQuadWalkerOptions walker_options = options.walker;
+  AddSemiQuadNominalPhases(&walker_options);
+  const SemiQuadWalker walker(walker_options);
   const SemiQuadWalkerPlant& plant = walker.get_plant();
   const Diagram& diagram = walker.get_diagram();
   SemiQuadWalkReport report;
@@ -338,4 +408,4 @@ LimitCycleFinderOptions MakeSemiQuadStepToStepFinderOptions(const SemiQuadWalker
   return o;
 }
 
-}  // namespace poincare::diagrams
+}  // namespace poincare

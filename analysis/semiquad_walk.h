@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// A walk of the SemiQuad walker (diagrams/semiquad_walker.h) and its report, the engine of
-/// `poincare simulate semiquad-walker` and of the walker's tests: how many steps it took,
+/// `poincare simulate semiquad-walker` and of the walker's tests: the nominal phases that
+/// the PID against references in time follows (from the reduced dynamics), a ready walker, how many steps it took,
 /// whether and why it fell, step length, step time and speed, the smallest normal force,
 /// the deviation from the nominal gait at each phase-4 to phase-1 switch, and the largest
 /// |I| (the integral of motion (2.8) of each phase's reduced dynamics, measured from the
@@ -14,6 +15,7 @@
 /// Units: SI (m, s, rad, rad/s, N).
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -23,15 +25,37 @@
 #include "poincare/diagrams/semiquad_walker.h"
 #include "poincare/framework/json_writer.h"
 #include "poincare/framework/simulator.h"
+#include "poincare/systems/multibody/multibody_model.h"
 
-namespace poincare::diagrams {
+namespace poincare {
+
+/// The nominal phases of the Appendix B gait on `model` (phases 1..4 in this order): phase
+/// 3 from rest at 0.35 (B.7) to rest, phase 4 from there to the foot contact (3.4), phase 1
+/// from rest at 2.7900 (B.1) to rest, phase 2 from there to the foot contact; the readings
+/// of docs/semiquad_gait.md. Sampled every `sample_period_sec` [s].
+/// @throws std::exception if a phase does not end as designed within 5 s.
+std::vector<diagrams::SemiQuadNominalPhase> MakeSemiQuadNominalPhases(
+    const MultibodyModel& model, double sample_period_sec = 1e-3);
+
+/// Fills options->nominal_phases (MakeSemiQuadNominalPhases() on options->model) if empty.
+void AddSemiQuadNominalPhases(diagrams::SemiQuadWalkerOptions* options);
+
+/// diagrams::MakeSemiQuadWalkerOptions(law, motors) with the nominal phases: ready for any
+/// law.
+diagrams::SemiQuadWalkerOptions MakeSemiQuadWalkerOptionsWithNominalPhases(
+    VirtualConstraintControlLaw law, bool motors = false);
+
+/// A walker for `law` (with its gains) and `motors`, with the nominal phases.
+std::unique_ptr<diagrams::SemiQuadWalker> MakeSemiQuadWalker(VirtualConstraintControlLaw law,
+                                                             bool motors = false);
 
 /// What SimulateSemiQuadWalk() runs.
 struct SemiQuadWalkOptions {
   /// The diagram (controller, motors, double support). Default: the thesis's PID on the
-  /// joints against references in time (Appendix A.3), no motors.
-  SemiQuadWalkerOptions walker =
-      MakeSemiQuadWalkerOptions(VirtualConstraintControlLaw::kPidOnTimeReference);
+  /// joints against references in time (Appendix A.3), no motors. Empty nominal phases
+  /// are filled in (AddSemiQuadNominalPhases()).
+  diagrams::SemiQuadWalkerOptions walker =
+      diagrams::MakeSemiQuadWalkerOptions(VirtualConstraintControlLaw::kPidOnTimeReference);
   /// Steps (phase-4 to phase-1 switches) to walk, >= 1.
   int steps = 20;
   /// A phase that lasts longer than this [s] counts as a fall (the robot is stuck).
@@ -115,8 +139,9 @@ SemiQuadWalkReport SimulateSemiQuadWalk(const SemiQuadWalkOptions& options = {})
 /// with SemiQuadLandingVelocity::kStop; with kCarry v1..v5 too). The controller's integral
 /// restarts at each switch and is not a coordinate. Warm-up: one step from the phase-3
 /// start. Cost: 1 + 2 x (number of coordinates) simulations of a step per iteration.
-LimitCycleFinderOptions MakeSemiQuadStepToStepFinderOptions(const SemiQuadWalker& walker);
+LimitCycleFinderOptions MakeSemiQuadStepToStepFinderOptions(
+    const diagrams::SemiQuadWalker& walker);
 /// A context of walker.get_diagram() at the phase-3 start at rest (the walks' start).
-std::unique_ptr<Context> MakeSemiQuadWalkStartContext(const SemiQuadWalker& walker);
+std::unique_ptr<Context> MakeSemiQuadWalkStartContext(const diagrams::SemiQuadWalker& walker);
 
-}  // namespace poincare::diagrams
+}  // namespace poincare

@@ -1,17 +1,24 @@
-// SimulateSemiQuadWalk() (diagrams/semiquad_walk.h): the SemiQuad walking the Appendix B gait
+// SimulateSemiQuadWalk() (analysis/semiquad_walk.h): the SemiQuad walking the Appendix B gait
 // for 20 steps under the thesis's PID (Appendix A.3, on the joints against references in
 // time, with and without the DC motors of Table 3.4) and under computed torque; what makes
 // it fall; and the step-to-step cycle. Numbers measured with these options are quoted in
 // docs/semiquad_gait.md ("Walking 20 steps").
 
-#include "poincare/diagrams/semiquad_walk.h"
+#include "poincare/analysis/semiquad_walk.h"
 
 #include <cmath>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-namespace poincare::diagrams {
+#include "poincare/testing/matchers.h"
+
+namespace poincare {
 namespace {
+
+using diagrams::MakeSemiQuadWalkerOptions;
+using diagrams::SemiQuadMotorTorqueLimit;
+using diagrams::SemiQuadWalker;
 
 // The tolerances of a test run: 1e-6 keeps a 20-step PID walk near 3 s of CPU; the
 // deviations then agree with a 1e-8 run to 3e-2 rad/s (docs/semiquad_gait.md).
@@ -97,11 +104,11 @@ TEST(SemiQuadWalkTest, MotorTorqueLimitsOfTable34CannotHoldTheGait) {
 }
 
 TEST(SemiQuadWalkTest, StepToStepCycleOfComputedTorqueHasZeroMultipliers) {
-  const SemiQuadWalker walker(MakeSemiQuadWalkerOptions(VirtualConstraintControlLaw::kComputedTorque));
-  const auto context = MakeSemiQuadWalkStartContext(walker);
-  LimitCycleFinderOptions o = MakeSemiQuadStepToStepFinderOptions(walker);
+  const auto walker = MakeSemiQuadWalker(VirtualConstraintControlLaw::kComputedTorque);
+  const auto context = MakeSemiQuadWalkStartContext(*walker);
+  LimitCycleFinderOptions o = MakeSemiQuadStepToStepFinderOptions(*walker);
   o.max_iterations = 5;
-  const LimitCycleSummary s = FindLimitCycle(walker.get_diagram(), *context, o);
+  const LimitCycleSummary s = FindLimitCycle(walker->get_diagram(), *context, o);
   ASSERT_TRUE(s.converged) << s.message;
   // The kinematic double support puts the robot at the phase-3 start whatever the step
   // before did: the return map is constant, so its Jacobian vanishes up to the
@@ -110,5 +117,23 @@ TEST(SemiQuadWalkTest, StepToStepCycleOfComputedTorqueHasZeroMultipliers) {
   EXPECT_NEAR(s.period_sec, 3.0798, 1e-3);  // 2.58 s single support + 0.5 s double support
 }
 
+TEST(SemiQuadWalkTest, PidAgainstReferencesInTimeNeedsTheNominalPhases) {
+  // The diagram takes the nominal phases as data; without them it names the option.
+  EXPECT_THAT(
+      [] {
+        SemiQuadWalker walker(
+            MakeSemiQuadWalkerOptions(VirtualConstraintControlLaw::kPidOnTimeReference));
+      },
+      testing::ThrowsWithMessage("SemiQuadWalkerOptions::nominal_phases"));
+}
+
+TEST(SemiQuadWalkTest, NominalPhasesEndWhereTheGaitCheckEnds) {
+  const auto walker = MakeSemiQuadWalker(VirtualConstraintControlLaw::kPidOnTimeReference);
+  ASSERT_EQ(walker->nominal_phases().size(), 4u);
+  // Phase 3 rests at 0.237408 and phase 1 at 2.936873 (docs/semiquad_gait.md, gait check).
+  EXPECT_NEAR(walker->nominal_phases()[2].theta_end(), 0.237408, 1e-5);
+  EXPECT_NEAR(walker->nominal_phases()[0].theta_end(), 2.936873, 1e-5);
+}
+
 }  // namespace
-}  // namespace poincare::diagrams
+}  // namespace poincare

@@ -54,6 +54,7 @@ py=/usr/bin/python3
 octave_cmd=(octave --no-gui --no-window-system --quiet --norc)
 
 mkdir -p "$out"
+out="$(cd "$out" && pwd)"  # absolute: Octave runs from this folder
 if [ "$quick" = 1 ]; then r_cpp=3; r_py=1; r_oct=1; else r_cpp=7; r_py=3; r_oct=2; fi
 
 uptime > "$out/load_before.txt"

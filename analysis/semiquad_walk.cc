@@ -135,7 +135,9 @@ std::vector<std::string> SemiQuadWalkReport::CsvColumns() {
   for (int i = 1; i <= 5; ++i) c.push_back("v" + std::to_string(i));
   for (int i = 2; i <= 5; ++i) c.push_back("q" + std::to_string(i) + "_ref");
   for (int i = 2; i <= 5; ++i) c.push_back("v" + std::to_string(i) + "_ref");
-  for (const char* name : {"stance_fx", "stance_fz", "rear_fx", "rear_fz"}) c.push_back(name);
+  for (const char* name : {"stance_fx", "stance_fz", "rear_fx", "rear_fz", "theta_nominal",
+                           "thetadot_nominal"})
+    c.push_back(name);
   return c;
 }
 
@@ -216,6 +218,7 @@ SemiQuadWalkReport SimulateSemiQuadWalk(const SemiQuadWalkOptions& options) {
   const int log_ref = simulator.AddLoggedPort(walker.get_controller().reference_output_port());
   const int log_ds_ref =
       simulator.AddLoggedPort(walker.get_double_support_controller().reference_output_port());
+  const int log_mode_time = simulator.AddLoggedPort(plant.mode_time_output_port());
   const double horizon = options.steps * 5 * options.max_phase_duration_sec + 1.0;
   const SimulatorStatus status = simulator.AdvanceTo(horizon);
   (void)plant_context;
@@ -320,8 +323,9 @@ SemiQuadWalkReport SimulateSemiQuadWalk(const SemiQuadWalkOptions& options) {
     const SignalLog& rs = simulator.get_signal_log(log_rear);
     const SignalLog& refs = simulator.get_signal_log(log_ref);
     const SignalLog& ds_refs = simulator.get_signal_log(log_ds_ref);
+    const SignalLog& mode_times = simulator.get_signal_log(log_mode_time);
     for (int i = 0; i < xs.num_samples(); ++i) {
-      Eigen::VectorXd row(26);
+      Eigen::VectorXd row(static_cast<int>(SemiQuadWalkReport::CsvColumns().size()) - 1);
       const int mode = static_cast<int>(std::lround(ms.sample(i)[0]));
       Eigen::VectorXd ref = refs.sample(i);
       if (mode == kDoubleSupportMode) {  // the double support's path of q1..q3
@@ -329,7 +333,11 @@ SemiQuadWalkReport SimulateSemiQuadWalk(const SemiQuadWalkOptions& options) {
         ref.segment(0, 2) = ds_refs.sample(i).segment(1, 2);
         ref.segment(4, 2) = ds_refs.sample(i).segment(4, 2);
       }
-      row << mode, xs.sample(i), ref, fs.sample(i), rs.sample(i);
+      // The nominal (theta*, theta*') of the current phase at its time (NaN in double support).
+      Eigen::Vector2d nominal = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+      if (mode < 4)
+        walker.nominal_phases()[mode].Evaluate(mode_times.sample(i)[0], &nominal[0], &nominal[1]);
+      row << mode, xs.sample(i), ref, fs.sample(i), rs.sample(i), nominal;
       report.time_sec.push_back(xs.times()[i]);
       report.samples.push_back(row);
     }
@@ -404,7 +412,13 @@ LimitCycleFinderOptions MakeSemiQuadStepToStepFinderOptions(const SemiQuadWalker
   o.compute_monodromy = false;
   o.simulator.integrator.relative_tolerance = 1e-10;
   o.simulator.integrator.absolute_tolerance = 1e-10;
-  o.residual_tolerance = 1e-7;  // a step simulated at 1e-10 repeats to ~1e-8
+  // The residual is set against the simulation's accuracy. Under the PID against references
+  // in time a step repeats only to ~1e-8 whatever the integrator tolerance (measured: the
+  // residual stalls at 1.44e-8 at 1e-10 and at 4.7e-8 at 1e-12, while computed torque
+  // reaches 2e-15): the references and feed-forward torques are sampled in time (torques
+  // interpolated linearly between 1 ms samples), so the closed loop is not smooth in time and
+  // the step does not converge with the tolerance. A limit of 1e-8 stalls; 1e-7 converges.
+  o.residual_tolerance = 1e-7;
   return o;
 }
 

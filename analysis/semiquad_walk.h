@@ -110,7 +110,8 @@ struct SemiQuadWalkReport {
 
   /// The recorded trajectory (record_trajectory): per sample the time, mode, q (5), v (5),
   /// the reference of q2..q5 and its rate (8; in double support the path of q1..q3 and NaN),
-  /// the stance and rear ground reactions (f_x, f_z each).
+  /// the stance and rear ground reactions (f_x, f_z each), and the current phase's nominal
+  /// (theta*, theta*') at the time since the phase began (NaN in double support).
   std::vector<double> time_sec;
   std::vector<Eigen::VectorXd> samples;
   static std::vector<std::string> CsvColumns();
@@ -138,7 +139,11 @@ SemiQuadWalkReport SimulateSemiQuadWalk(const SemiQuadWalkOptions& options = {})
 /// ("semiquad/phase4_to_phase1", after its reset), in the coordinates q1..q5 (v = 0 there
 /// with SemiQuadLandingVelocity::kStop; with kCarry v1..v5 too). The controller's integral
 /// restarts at each switch and is not a coordinate. Warm-up: one step from the phase-3
-/// start. Cost: 1 + 2 x (number of coordinates) simulations of a step per iteration.
+/// start. Simulated at 1e-10 with a residual tolerance of 1e-7: under the PID against
+/// references in time a step repeats only to ~1e-8 at any integrator tolerance (the .cc
+/// says why). With the kinematic double support the map is constant (the state is reset
+/// each step): its multipliers are the simulation's noise over the difference step.
+/// Cost: 1 + 2 x (number of coordinates) simulations of a step per iteration.
 LimitCycleFinderOptions MakeSemiQuadStepToStepFinderOptions(
     const diagrams::SemiQuadWalker& walker);
 /// A context of walker.get_diagram() at the phase-3 start at rest (the walks' start).

@@ -1,7 +1,9 @@
 // The diagrams the command-line tool knows. Each is one Register...() function that
 // describes its parameters and builds a CliModel; RegisterBuiltinDiagrams() lists them, so a
-// new diagram (a semiquad-walker, say) joins with one function and one line there.
+// new diagram joins with one function and one line there.
+#include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <numbers>
 #include <ostream>
 #include <sstream>
@@ -10,6 +12,7 @@
 
 #include "cli.h"
 #include "poincare/analysis/parameter_sweep.h"
+#include "poincare/analysis/semiquad_walk.h"
 #include "poincare/analysis/system_paths.h"
 #include "poincare/diagrams/coupled_hoppers.h"
 #include "poincare/diagrams/two_ball_juggler.h"
@@ -493,6 +496,167 @@ void RegisterVanDerPol(DiagramRegistry* registry) {
        .make = [](const ParameterValues& v) { return std::make_unique<VanDerPolModel>(v); }});
 }
 
+// ------------------------------------------------------------------------------------------
+// The laws `--set controller=NAME` offers, by SemiQuadControllerName(); a new law joins here.
+constexpr VirtualConstraintControlLaw kSemiQuadCliLaws[] = {
+    VirtualConstraintControlLaw::kPidOnTimeReference,  // "pid", the default
+    VirtualConstraintControlLaw::kComputedTorque,      // "computed-torque"
+};
+
+class SemiQuadWalkerModel final : public ModelBase {
+ public:
+  explicit SemiQuadWalkerModel(const ParameterValues& v)
+      : law_(kSemiQuadCliLaws[static_cast<int>(v.at("controller"))]),
+        motors_(v.at("motors") != 0.0),
+        steps_(static_cast<int>(v.at("steps"))),
+        tolerance_(v.at("tolerance")) {
+    POINCARE_THROW_UNLESS(v.at("steps") == std::floor(v.at("steps")), "steps = ", v.at("steps"),
+                          " is not a whole number.");
+    walker_ = MakeSemiQuadWalker(law_, motors_);
+  }
+  const System& get_system() const final { return walker_->get_diagram(); }
+  std::unique_ptr<Context> MakeContext() const final {
+    return MakeSemiQuadWalkStartContext(*walker_);
+  }
+  LimitCycleFinderOptions MakeFinderOptions() const final {
+    LimitCycleFinderOptions o = MakeSemiQuadStepToStepFinderOptions(*walker_);
+    if (tolerance_ > 0.0) {
+      o.simulator.integrator.relative_tolerance = tolerance_;
+      o.simulator.integrator.absolute_tolerance = tolerance_;
+    }
+    return o;
+  }
+  void AddCycleReport(const LimitCycleSummary& s, std::ostream* out, JsonValue* json) const final {
+    const std::string note = CycleNote(s);
+    if (out) *out << "  note              " << note << "\n";
+    if (json) json->Set("note", note);
+  }
+  std::optional<CliSimulateReport> Simulate(const std::string& csv_path) const final {
+    SemiQuadWalkOptions o;
+    o.walker = walker_->options();
+    o.steps = steps_;
+    if (tolerance_ > 0.0) {
+      o.simulator.integrator.relative_tolerance = tolerance_;
+      o.simulator.integrator.absolute_tolerance = tolerance_;
+    }
+    o.record_trajectory = !csv_path.empty();
+    const SemiQuadWalkReport walk = SimulateSemiQuadWalk(o);
+    if (!csv_path.empty()) walk.WriteCsv(csv_path);
+    CliSimulateReport r;
+    r.succeeded = !walk.fell && walk.steps_completed == steps_;
+    r.message = walk.message;
+    r.json = walk.ToJson();
+    r.text = FormatWalk(walk);
+    r.plot_commands = PlotCommands(csv_path);
+    r.plot_width = 1200;
+    r.plot_height = 900;
+    return r;
+  }
+
+ private:
+  std::string CycleNote(const LimitCycleSummary& s) const {
+    std::string note;
+    if (walker_->options().plant.double_support == diagrams::SemiQuadDoubleSupport::kKinematic)
+      note = "the kinematic double support puts the robot at the phase-3 start at rest every "
+             "step (and the controller restarts at each switch), so the step-to-step map is "
+             "constant: its multipliers are the simulation's noise over the difference step "
+             "(spectral radius " + FormatNumber(s.spectral_radius) + ")";
+    if (law_ == VirtualConstraintControlLaw::kPidOnTimeReference)
+      note += std::string(note.empty() ? "" : "; ") +
+              "the PID's step is only as smooth as its simulation (references and torques in "
+              "time): the residual stays near 1e-8 at any integrator tolerance, so the finder "
+              "converges at 1e-7 (MakeSemiQuadStepToStepFinderOptions())";
+    return note;
+  }
+
+  static std::string FormatNumber(double x) {
+    std::ostringstream out;
+    out.precision(3);
+    out << x;
+    return out.str();
+  }
+
+  static std::string FormatWalk(const SemiQuadWalkReport& w) {
+    std::ostringstream out;
+    out.precision(6);
+    out << "  " << w.message << "\n"
+        << "  step length       " << w.step_length_m << " m, step time " << w.step_time_sec
+        << " s, speed " << w.speed_m_per_s << " m/s\n"
+        << "  min normal force  " << w.min_normal_force_N << " N\n"
+        << "  max |I| by phase  ";
+    for (int k = 0; k < 4; ++k) out << (k ? ", " : "") << w.max_abs_integral[k];
+    out << " [rad^2/s^2]\n"
+        << "  deviation at the phase-4 to phase-1 switch (theta, theta') [rad, rad/s]; growth "
+        << w.deviation_growth << "\n";
+    for (const SemiQuadStepRecord& s : w.steps)
+      out << "    " << std::setw(4) << s.step << "  t = " << std::setw(9) << s.time_sec << " s  "
+          << std::setw(12) << s.theta_deviation << "  " << std::setw(12)
+          << s.theta_dot_deviation << "\n";
+    return out.str();
+  }
+
+  // Figures 3.20 (the theta phase portrait with the nominal), 3.9 (the stance knee q2
+  // against its reference) and 3.4 (the stance foot's normal force), from the walk's CSV.
+  static std::string PlotCommands(const std::string& csv_path) {
+    if (csv_path.empty()) return "";
+    const std::vector<std::string> columns = SemiQuadWalkReport::CsvColumns();
+    auto col = [&](const std::string& name) {  // gnuplot's 1-based column (time is 1)
+      return std::to_string(std::find(columns.begin(), columns.end(), name) - columns.begin() + 1);
+    };
+    const std::string data = "'" + csv_path + "'";
+    std::ostringstream p;
+    p << "set datafile separator ','\nset datafile missing 'nan'\nset grid\n"
+      << "set multiplot layout 2,2 title 'SemiQuad walker'\n"
+      << "set title 'theta phase portrait (Figure 3.20)'\nset xlabel 'theta [rad]'\n"
+      << "set ylabel 'theta dot [rad/s]'\n"
+      << "plot " << data << " every ::1 using " << col("q1") << ":" << col("v1")
+      << " with points pt 7 ps 0.2 title 'walk', " << data << " every ::1 using "
+      << col("theta_nominal") << ":" << col("thetadot_nominal")
+      << " with points pt 7 ps 0.1 title 'nominal'\n"
+      << "set title 'joint q2 against its reference (Figure 3.9)'\nset xlabel 'time [s]'\n"
+      << "set ylabel 'q2 [rad]'\n"
+      << "plot " << data << " every ::1 using 1:" << col("q2") << " with lines title 'q2', "
+      << data << " every ::1 using 1:" << col("q2_ref")
+      << " with lines dashtype 2 title 'reference'\n"
+      << "set title 'normal force (Figure 3.4)'\nset ylabel 'f_z [N]'\n"
+      << "plot " << data << " every ::1 using 1:" << col("stance_fz")
+      << " with lines title 'stance foot', " << data << " every ::1 using 1:" << col("rear_fz")
+      << " with lines title 'rear foot'\n"
+      << "unset multiplot\n";
+    return p.str();
+  }
+
+  VirtualConstraintControlLaw law_;
+  bool motors_;
+  int steps_;
+  double tolerance_;
+  std::unique_ptr<diagrams::SemiQuadWalker> walker_;
+};
+
+void RegisterSemiQuadWalker(DiagramRegistry* registry) {
+  std::vector<std::string> controllers;
+  for (VirtualConstraintControlLaw law : kSemiQuadCliLaws)
+    controllers.emplace_back(SemiQuadControllerName(law));
+  registry->Register(
+      {.name = "semiquad-walker",
+       .description = "the SemiQuad walking the Appendix B gait (Breivik's thesis, 3.6): "
+                      "simulate walks it, limit-cycle finds its step-to-step cycle",
+       .parameters = {{.name = "controller", .default_value = 0.0,
+                       .description = "the joint control law", .sweepable = false,
+                       .choices = controllers},
+                      {.name = "motors", .default_value = 0.0,
+                       .description = "DC motors of Table 3.4 between controller and plant",
+                       .sweepable = false, .choices = {"off", "on"}},
+                      {.name = "steps", .default_value = 20.0,
+                       .description = "simulate: steps to walk", .min = 1.0, .max = 1000.0,
+                       .sweepable = false},
+                      {.name = "tolerance", .default_value = 0.0,
+                       .description = "integrator tolerance; 0: the command's own (simulate "
+                                      "1e-8, limit-cycle 1e-10)",
+                       .min = 0.0, .max = 1e-3, .sweepable = false}},
+       .make = [](const ParameterValues& v) { return std::make_unique<SemiQuadWalkerModel>(v); }});
+}
+
 }  // namespace
 
 void RegisterBuiltinDiagrams(DiagramRegistry* registry) {
@@ -502,6 +666,7 @@ void RegisterBuiltinDiagrams(DiagramRegistry* registry) {
   RegisterHopperMap(registry);
   RegisterJugglerMap(registry);
   RegisterVanDerPol(registry);
+  RegisterSemiQuadWalker(registry);
 }
 
 }  // namespace poincare::cli

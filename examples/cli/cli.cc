@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "poincare/analysis/gait_check.h"
 #include "poincare/analysis/parameter_sweep.h"
 #include "poincare/analysis/system_paths.h"
 #include "poincare/framework/error.h"
@@ -21,6 +22,11 @@
 namespace poincare::cli {
 
 std::string ParameterSpec::Check(double value) const {
+  if (!choices.empty()) {
+    if (value == std::floor(value) && value >= 0 && value < static_cast<double>(choices.size()))
+      return "";
+    return "must be one of " + ListChoices();
+  }
   if (!std::isfinite(value)) return "must be finite";
   std::ostringstream out;
   out.precision(12);
@@ -33,6 +39,25 @@ std::string ParameterSpec::Check(double value) const {
     return out.str();
   }
   return "";
+}
+
+int ParameterSpec::FindChoice(const std::string& text) const {
+  const auto it = std::find(choices.begin(), choices.end(), text);
+  return it == choices.end() ? -1 : static_cast<int>(it - choices.begin());
+}
+
+std::string ParameterSpec::ListChoices() const {
+  std::string out;
+  for (const std::string& c : choices) out += (out.empty() ? "" : ", ") + c;
+  return out;
+}
+
+std::string ParameterSpec::FormatValue(double value) const {
+  if (!choices.empty() && Check(value).empty()) return choices[static_cast<size_t>(value)];
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
 }
 
 void DiagramRegistry::Register(DiagramEntry entry) {
@@ -88,6 +113,7 @@ constexpr const char* kUsage =
     "  limit-cycle NAME          find its limit cycle: period, fixed point, multipliers\n"
     "  sweep NAME --param P=A:B:N   the limit cycle over a grid of parameter values\n"
     "  graph NAME                the block diagram as Graphviz DOT\n"
+    "  gait-check semiquad       the SemiQuad gait's reduced dynamics, phase by phase\n"
     "  help [COMMAND]            this text, or a command's\n"
     "\n"
     "Run 'poincare COMMAND --help' for a command's options. Exit status: 0 on success, 1 if\n"
@@ -130,6 +156,14 @@ std::string CommandUsage(const std::string& command) {
            "  --csv FILE       write the table as CSV\n"
            "  --plot FILE      plot the spectral radius against the first parameter (gnuplot)\n"
            "  --json           print one JSON object\n";
+  if (command == "gait-check")
+    return "usage: poincare gait-check semiquad [--json]\n\n"
+           "Runs the reduced dynamics of the SemiQuad's Appendix B gait phase by phase (Breivik's\n"
+           "thesis, section 3.6) and prints, per phase, where theta and theta' start and end,\n"
+           "the duration, the smallest normal force, the largest friction ratio and |I|.\n\n"
+           "  --json           print one JSON object: phases [{phase, theta_start,\n"
+           "                   thetadot_start, theta_end, thetadot_end, duration,\n"
+           "                   min_normal_force, max_abs_integral, ...}], ok, message\n";
   if (command == "graph")
     return "usage: poincare graph NAME [--set P=V]...\n\nPrints the block diagram as Graphviz "
            "DOT (render with: dot -Tsvg -o d.svg).\n" + set;
@@ -170,11 +204,12 @@ ParsedArgs Parse(const std::vector<std::string>& args) {
     return p;
   }
   p.command = args[i++];
-  static const std::vector<std::string> kCommands = {"list", "simulate", "limit-cycle", "sweep",
-                                                     "graph", "help"};
+  static const std::vector<std::string> kCommands = {"list",  "simulate",   "limit-cycle", "sweep",
+                                                     "graph", "gait-check", "help"};
   if (std::find(kCommands.begin(), kCommands.end(), p.command) == kCommands.end())
     throw UsageError{"unknown command '" + p.command +
-                     "'; the commands are list, simulate, limit-cycle, sweep, graph, help"};
+                     "'; the commands are list, simulate, limit-cycle, sweep, graph, gait-check, "
+                     "help"};
   // The options each command takes.
   std::map<std::string, std::vector<std::string>> allowed = {
       {"list", {"--json"}},
@@ -182,6 +217,7 @@ ParsedArgs Parse(const std::vector<std::string>& args) {
       {"limit-cycle", {"--set", "--jacobian", "--threads", "--verbose", "--json"}},
       {"sweep", {"--param", "--set", "--threads", "--jacobian", "--csv", "--plot", "--json"}},
       {"graph", {"--set"}},
+      {"gait-check", {"--json"}},
       {"help", {}}};
   const std::vector<std::string> with_value = {"--set", "--param", "--csv", "--plot",
                                                "--jacobian", "--threads"};
@@ -261,7 +297,11 @@ ParameterValues ParseSets(const DiagramEntry& entry, const std::vector<std::stri
     if (spec == nullptr)
       throw UsageError{"diagram '" + entry.name + "' has no parameter '" + name +
                        "'; its parameters are " + ParameterNames(entry)};
-    const double value = ParseNumber(set.substr(eq + 1), "--set " + set);
+    const std::string text = set.substr(eq + 1);
+    if (!spec->choices.empty() && spec->FindChoice(text) < 0)
+      throw UsageError{"--set " + set + ": " + name + " must be one of " + spec->ListChoices()};
+    const double value = spec->choices.empty() ? ParseNumber(text, "--set " + set)
+                                               : static_cast<double>(spec->FindChoice(text));
     const std::string why = spec->Check(value);
     if (!why.empty()) throw UsageError{"--set " + set + ": " + name + " " + why};
     values[name] = value;
@@ -278,43 +318,69 @@ std::unique_ptr<CliModel> MakeModel(const DiagramEntry& entry, const ParameterVa
 }
 
 std::string DescribeValues(const DiagramEntry& entry, const ParameterValues& values) {
-  std::ostringstream out;
-  out.precision(10);
-  bool first = true;
+  std::string out;
   for (const ParameterSpec& s : entry.parameters) {
     if (s.name == "duration") continue;
-    out << (first ? "" : ", ") << s.name << " = " << values.at(s.name);
-    first = false;
+    out += (out.empty() ? "" : ", ") + s.name + " = " + s.FormatValue(values.at(s.name));
+  }
+  return out;
+}
+
+// A parameter's value as JSON: the choice's name, or the number.
+JsonValue ValueToJson(const ParameterSpec& spec, double value) {
+  return spec.choices.empty() ? JsonValue(value) : JsonValue(spec.FormatValue(value));
+}
+
+JsonValue ValuesToJson(const DiagramEntry& entry, const ParameterValues& values) {
+  JsonValue out = JsonValue::Object();
+  for (const ParameterSpec& s : entry.parameters) out.Set(s.name, ValueToJson(s, values.at(s.name)));
+  return out;
+}
+
+// The text rows of a diagram's parameters, for list and --help.
+std::string FormatParameters(const DiagramEntry& entry) {
+  std::ostringstream out;
+  for (const ParameterSpec& s : entry.parameters) {
+    out << "      " << std::left << std::setw(10) << s.name << std::right << " " << std::setw(8)
+        << s.FormatValue(s.default_value) << "  " << s.description;
+    if (!s.choices.empty()) out << " (one of: " << s.ListChoices() << ")";
+    out << (s.sweepable ? "" : " (not sweepable)") << "\n";
   }
   return out.str();
 }
 
-JsonValue ValuesToJson(const ParameterValues& values) {
-  JsonValue out = JsonValue::Object();
-  for (const auto& [name, value] : values) out.Set(name, value);
-  return out;
-}
-
-// Runs gnuplot on `script`; throws RunError if it is missing or fails.
+// Runs gnuplot on `script`; throws RunError if it is missing or fails, with gnuplot's last
+// message line (its output is kept off the tool's output).
 void RunGnuplot(const std::string& script, const std::string& output) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
     throw RunError{"--plot " + output + ": gnuplot is not installed (Debian: apt-get install gnuplot-nox)"};
-  const std::filesystem::path script_path =
+  const std::filesystem::path stem =
       std::filesystem::temp_directory_path() /
-      ("poincare_plot_" + std::to_string(std::hash<std::string>{}(output)) + ".gp");
+      ("poincare_plot_" + std::to_string(std::hash<std::string>{}(output)));
+  const std::string script_path = stem.string() + ".gp", log_path = stem.string() + ".log";
   {
     std::ofstream file(script_path);
     file << script;
   }
-  const int status = std::system(("gnuplot '" + script_path.string() + "' 2>&1").c_str());
+  const int status =
+      std::system(("gnuplot '" + script_path + "' > '" + log_path + "' 2>&1").c_str());
+  std::string last;
+  {
+    std::ifstream log(log_path);
+    for (std::string line; std::getline(log, line);)
+      if (line.find_first_not_of(" \t^") != std::string::npos) last = line;
+  }
   std::filesystem::remove(script_path);
-  if (status != 0) throw RunError{"--plot " + output + ": gnuplot failed"};
+  std::filesystem::remove(log_path);
+  if (status != 0)
+    throw RunError{"--plot " + output + ": gnuplot failed" + (last.empty() ? "" : ": " + last)};
 }
 
-std::string Terminal(const std::string& output) {
+std::string Terminal(const std::string& output, int width = 900, int height = 600) {
   const std::string ext = std::filesystem::path(output).extension().string();
-  if (ext == ".svg") return "set terminal svg size 900,600 background rgb 'white'\n";
-  return "set terminal pngcairo size 900,600\n";
+  const std::string size = std::to_string(width) + "," + std::to_string(height);
+  if (ext == ".svg") return "set terminal svg size " + size + " background rgb 'white'\n";
+  return "set terminal pngcairo size " + size + "\n";
 }
 
 // ------------------------------------------------------------------------------------------
@@ -323,28 +389,75 @@ int CommandList(const DiagramRegistry& registry, const ParsedArgs& args, std::os
     JsonValue list = JsonValue::Array();
     for (const DiagramEntry& e : registry.entries()) {
       JsonValue params = JsonValue::Array();
-      for (const ParameterSpec& s : e.parameters)
-        params.Append(JsonValue::Object().Set("name", s.name).Set("default", s.default_value)
-                          .Set("description", s.description).Set("sweepable", s.sweepable));
+      for (const ParameterSpec& s : e.parameters) {
+        JsonValue param = JsonValue::Object().Set("name", s.name)
+                              .Set("default", ValueToJson(s, s.default_value))
+                              .Set("description", s.description).Set("sweepable", s.sweepable);
+        if (!s.choices.empty()) {
+          JsonValue choices = JsonValue::Array();
+          for (const std::string& c : s.choices) choices.Append(c);
+          param.Set("choices", std::move(choices));
+        }
+        params.Append(std::move(param));
+      }
       list.Append(JsonValue::Object().Set("name", e.name).Set("description", e.description)
                       .Set("parameters", params));
     }
     out << JsonValue::Object().Set("diagrams", list).Dump() << "\n";
     return 0;
   }
-  for (const DiagramEntry& e : registry.entries()) {
-    out << e.name << "\n    " << e.description << "\n";
-    for (const ParameterSpec& s : e.parameters)
-      out << "      " << std::left << std::setw(10) << s.name << std::right << " "
-          << std::setw(8) << s.default_value << "  " << s.description
-          << (s.sweepable ? "" : " (not sweepable)") << "\n";
-  }
+  for (const DiagramEntry& e : registry.entries())
+    out << e.name << "\n    " << e.description << "\n" << FormatParameters(e);
   return 0;
+}
+
+// The simulate command for a model with its own report (CliModel::Simulate()); true if the
+// model has one.
+bool SimulateWithModelReport(const DiagramEntry& entry, const ParameterValues& values,
+                             const CliModel& model, const ParsedArgs& args, std::ostream& out) {
+  std::string data = args.csv;
+  if (data.empty() && !args.plot.empty())
+    data = (std::filesystem::temp_directory_path() / "poincare_simulate.csv").string();
+  std::optional<CliSimulateReport> report;
+  try {
+    report = model.Simulate(data);
+  } catch (const std::exception& e) {
+    throw RunError{"simulate " + entry.name + ": " + e.what()};
+  }
+  if (!report.has_value()) return false;
+  if (!args.plot.empty()) {
+    if (report->plot_commands.empty())
+      throw RunError{"--plot " + args.plot + ": diagram '" + entry.name + "' has no plot"};
+    const std::string script = Terminal(args.plot, report->plot_width, report->plot_height) +
+                               "set output '" + args.plot + "'\n" + report->plot_commands;
+    try {
+      RunGnuplot(script, args.plot);
+    } catch (const RunError&) {
+      if (args.csv.empty()) std::filesystem::remove(data);
+      throw;
+    }
+    if (args.csv.empty()) std::filesystem::remove(data);
+  }
+  if (args.json) {
+    report->json.Set("command", "simulate")
+        .Set("diagram", entry.name)
+        .Set("parameters", ValuesToJson(entry, values))
+        .Set("succeeded", report->succeeded);
+    out << report->json.Dump() << "\n";
+  } else {
+    out << "poincare simulate " << entry.name << " (" << DescribeValues(entry, values) << ")\n"
+        << report->text;
+    if (!args.csv.empty()) out << "  wrote " << args.csv << "\n";
+    if (!args.plot.empty()) out << "  plotted " << args.plot << "\n";
+  }
+  if (!report->succeeded) throw RunError{"simulate " + entry.name + ": " + report->message};
+  return true;
 }
 
 int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostream& out) {
   const ParameterValues values = ParseSets(entry, args.sets);
   const std::unique_ptr<CliModel> model = MakeModel(entry, values);
+  if (SimulateWithModelReport(entry, values, *model, args, out)) return 0;
   const System& system = model->get_system();
   const double duration = values.count("duration") ? values.at("duration")
                                                    : model->default_duration_sec();
@@ -410,7 +523,7 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
     out << JsonValue::Object()
                .Set("command", "simulate")
                .Set("diagram", entry.name)
-               .Set("parameters", ValuesToJson(values))
+               .Set("parameters", ValuesToJson(entry, values))
                .Set("succeeded", ok)
                .Set("status", to_string(status.reason()))
                .Set("message", status.FormatMessage())
@@ -504,7 +617,8 @@ int CommandLimitCycle(const DiagramEntry& entry, const ParsedArgs& args, std::os
   const LimitCycleSummary summary = FindLimitCycle(model->get_system(), *context, options);
   if (args.json) {
     JsonValue json = LimitCycleSummaryToJson(summary);
-    json.Set("command", "limit-cycle").Set("diagram", entry.name).Set("parameters", ValuesToJson(values));
+    json.Set("command", "limit-cycle").Set("diagram", entry.name)
+        .Set("parameters", ValuesToJson(entry, values));
     model->AddCycleReport(summary, nullptr, &json);
     out << json.Dump() << "\n";
   } else if (args.verbose) {
@@ -547,7 +661,7 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
     if (spec == nullptr)
       throw UsageError{"diagram '" + entry.name + "' has no parameter '" + name +
                        "'; its parameters are " + ParameterNames(entry)};
-    if (!spec->sweepable)
+    if (!spec->sweepable || !spec->choices.empty())
       throw UsageError{"--param " + param + ": parameter '" + name +
                        "' cannot be swept (it takes effect when the diagram is built); use --set"};
     for (double v : {start, stop}) {
@@ -603,7 +717,8 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
   }
   if (args.json) {
     JsonValue json = result.ToJson();
-    json.Set("command", "sweep").Set("diagram", entry.name).Set("parameters", ValuesToJson(values));
+    json.Set("command", "sweep").Set("diagram", entry.name)
+        .Set("parameters", ValuesToJson(entry, values));
     out << json.Dump() << "\n";
   } else {
     out << "poincare sweep " << entry.name << " (" << DescribeValues(entry, values) << "): "
@@ -628,6 +743,21 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
     if (!args.plot.empty()) out << "plotted " << args.plot << "\n";
   }
   if (converged == 0) throw RunError{"sweep " + entry.name + ": no point converged"};
+  return 0;
+}
+
+int CommandGaitCheck(const ParsedArgs& args, std::ostream& out) {
+  if (args.name != "semiquad")
+    throw UsageError{"unknown gait '" + args.name + "'; the gaits are semiquad"};
+  const SemiQuadGaitCheck check = CheckSemiQuadGait();
+  if (args.json) {
+    JsonValue json = check.ToJson();
+    json.Set("command", "gait-check").Set("gait", "semiquad");
+    out << json.Dump() << "\n";
+  } else {
+    out << check.FormatTable();
+  }
+  if (!check.ok) throw RunError{"gait-check semiquad: " + check.message};
   return 0;
 }
 
@@ -658,11 +788,18 @@ int RunCli(const DiagramRegistry& registry, const std::vector<std::string>& args
     }
     if (parsed.help) {
       out << CommandUsage(parsed.command);
+      const DiagramEntry* entry = registry.Find(parsed.name);
+      if (entry != nullptr && parsed.command != "list" && parsed.command != "gait-check")
+        out << "\nparameters of " << entry->name << ":\n" << FormatParameters(*entry);
       return 0;
     }
     if (parsed.command == "list") {
       if (!parsed.name.empty()) throw UsageError{"list takes no diagram name"};
       return CommandList(registry, parsed, out);
+    }
+    if (parsed.command == "gait-check") {
+      if (parsed.name.empty()) throw UsageError{"gait-check needs a gait name; the gaits are semiquad"};
+      return CommandGaitCheck(parsed, out);
     }
     if (parsed.name.empty())
       throw UsageError{parsed.command + " needs a diagram name; the diagrams are " +

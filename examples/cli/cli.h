@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// The `poincare` command-line tool as a library: a registry of built-in diagrams and the
-/// commands that run on them (list, simulate, limit-cycle, sweep, graph). main.cc only
-/// forwards its arguments to RunCli(); the tests call RunCli() directly.
+/// commands that run on them (list, simulate, limit-cycle, sweep, graph, gait-check). main.cc
+/// only forwards its arguments to RunCli(); the tests call RunCli() directly.
 ///
 ///   poincare list
 ///   poincare simulate NAME [--set P=V]... [--csv FILE] [--plot FILE] [--json]
@@ -11,9 +11,11 @@
 ///   poincare sweep NAME --param P=START:STOP:COUNT [--param ...] [--set P=V]...
 ///                       [--threads N] [--csv FILE] [--plot FILE] [--json]
 ///   poincare graph NAME [--set P=V]...
+///   poincare gait-check semiquad [--json]
 ///
 /// A diagram joins the tool with one DiagramRegistry::Register() call (builtin_diagrams.cc):
-/// its name, its parameters (name, default, meaning, valid range) and a function that builds
+/// its name, its parameters (name, default, meaning, valid range or valid names) and a
+/// function that builds
 /// a CliModel from parameter values. Errors (unknown names, bad values, values out of range,
 /// a model that refuses its parameters) print one line to the error stream and return a
 /// non-zero status: 2 for a usage error, 1 for a command that ran and failed (no cycle found,
@@ -25,6 +27,7 @@
 #include <iosfwd>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -36,9 +39,11 @@
 
 namespace poincare::cli {
 
-/// One parameter a diagram accepts in --set and --param.
+/// One parameter a diagram accepts in --set and --param: a number, or one of a list of
+/// names (`choices`).
 struct ParameterSpec {
   std::string name;            ///< "omega".
+  /// A number; for a choice, the index of the default name in `choices`.
   double default_value = 0.0;
   std::string description;     ///< "compression spring frequency [rad/s]".
   double min = -1e300;         ///< Valid range [min, max] (or open where `*_open`).
@@ -48,13 +53,41 @@ struct ParameterSpec {
   /// False for a parameter that only takes effect when the diagram is built (an initial
   /// state, the simulation length); --param refuses it.
   bool sweepable = true;
+  /// Non-empty for a choice: --set NAME=CHOICE takes one of these names, and the value the
+  /// model receives is its index (ParameterValues holds numbers). Choices are not sweepable.
+  std::vector<std::string> choices{};
 
   /// Empty if `value` is valid, else why not ("must be < 0").
   std::string Check(double value) const;
+  /// The index of `text` in `choices`, or -1.
+  int FindChoice(const std::string& text) const;
+  /// The choices, comma-separated ("pid, computed-torque").
+  std::string ListChoices() const;
+  /// `value` as the user writes it: the choice's name, or the number.
+  std::string FormatValue(double value) const;
 };
 
 /// Parameter values by name.
 using ParameterValues = std::map<std::string, double>;
+
+/// What a model's own simulate report (CliModel::Simulate()) gives the simulate command.
+struct CliSimulateReport {
+  /// False when the run failed (a fall, a simulator failure): exit status 1 with `message`.
+  bool succeeded = false;
+  /// One line: the outcome.
+  std::string message;
+  /// --json: the report as an object (the command adds "command", "diagram", "parameters"
+  /// and "succeeded").
+  JsonValue json = JsonValue::Object();
+  /// The text report (several lines).
+  std::string text;
+  /// gnuplot commands that draw the figures from the CSV file Simulate() wrote (after
+  /// `set terminal` and `set output`); empty if the model has no plot.
+  std::string plot_commands;
+  /// The size of the plot [pixels].
+  int plot_width = 900;
+  int plot_height = 600;
+};
 
 /// A built diagram, ready for the commands.
 class CliModel {
@@ -76,6 +109,14 @@ class CliModel {
     (void)summary;
     (void)out;
     (void)json;
+  }
+  /// A model-specific simulate (a run whose report is not a plain state trajectory, such as
+  /// a walk with its steps): runs the model as its parameters say, writes its CSV to
+  /// `csv_path` unless that is empty, and reports. std::nullopt (the default, which runs
+  /// nothing): the generic simulate (the state trajectory for the `duration` parameter).
+  virtual std::optional<CliSimulateReport> Simulate(const std::string& csv_path) const {
+    (void)csv_path;
+    return std::nullopt;
   }
 };
 
@@ -104,7 +145,7 @@ class DiagramRegistry {
 };
 
 /// The registry with the built-in diagrams (single-hopper, coupled-hoppers, juggler,
-/// hopper-map, juggler-map, van-der-pol), made on first use.
+/// hopper-map, juggler-map, van-der-pol, semiquad-walker), made on first use.
 const DiagramRegistry& GetBuiltinDiagrams();
 /// Registers the built-in diagrams into `registry` (builtin_diagrams.cc).
 void RegisterBuiltinDiagrams(DiagramRegistry* registry);

@@ -2,6 +2,8 @@
 // messages and exit statuses, its JSON, and the executable itself.
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -36,7 +38,7 @@ TEST(CliTest, ListsTheBuiltInDiagrams) {
   const CliRun r = Cli({"list"});
   EXPECT_EQ(r.status, 0);
   for (const char* name : {"single-hopper", "coupled-hoppers", "juggler", "hopper-map",
-                           "juggler-map", "van-der-pol"})
+                           "juggler-map", "van-der-pol", "semiquad-walker"})
     EXPECT_THAT(r.out, HasSubstr(name));
   EXPECT_THAT(Cli({"list", "--json"}).out, StartsWith("{\"diagrams\":[{\"name\":\"single-hopper\""));
 }
@@ -87,6 +89,7 @@ TEST(CliTest, WrongNamesValuesAndRangesAreOneLineErrors) {
   };
   const std::vector<Case> cases = {
       {{"frobnicate"}, 2, "poincare: unknown command 'frobnicate'; the commands are list"},
+      {{"gait-check"}, 2, "poincare: gait-check needs a gait name; the gaits are semiquad"},
       {{"limit-cycle", "hoppers"}, 2,
        "poincare: unknown diagram 'hoppers'; the diagrams are single-hopper, coupled-hoppers"},
       {{"limit-cycle", "van-der-pol", "--set", "omega=3"}, 2,
@@ -116,6 +119,117 @@ TEST(CliTest, WrongNamesValuesAndRangesAreOneLineErrors) {
     EXPECT_THAT(r.err, HasSubstr(c.message));
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
+}
+
+// The walker's commands run a short walk: two steps (about 0.6 s at the default 1e-8).
+TEST(CliTest, ChoiceParametersTakeTheirNamesAndListThem) {
+  const CliRun list = Cli({"list"});
+  EXPECT_THAT(list.out, HasSubstr("controller      pid  the joint control law (one of: pid, "
+                                  "computed-torque)"));
+  EXPECT_THAT(list.out, HasSubstr("(one of: off, on)"));
+  EXPECT_THAT(Cli({"list", "--json"}).out,
+              HasSubstr("{\"name\":\"controller\",\"default\":\"pid\",\"description\":\"the joint "
+                        "control law\",\"sweepable\":false,\"choices\":[\"pid\",\"computed-torque\"]}"));
+  EXPECT_THAT(Cli({"simulate", "semiquad-walker", "--help"}).out,
+              HasSubstr("(one of: pid, computed-torque)"));
+}
+
+TEST(CliTest, AWrongChoiceIsAOneLineErrorListingTheValidOnes) {
+  const CliRun r = Cli({"simulate", "semiquad-walker", "--set", "controller=lqr"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "poincare: --set controller=lqr: controller must be one of pid, "
+                   "computed-torque\n");
+  const CliRun sweep = Cli({"sweep", "semiquad-walker", "--param", "motors=0:1:2"});
+  EXPECT_EQ(sweep.status, 2);
+  EXPECT_THAT(sweep.err, HasSubstr("cannot be swept"));
+}
+
+TEST(CliTest, SemiQuadWalkJsonHasTheWalkAndItsSteps) {
+  const CliRun r = Cli({"simulate", "semiquad-walker", "--set", "steps=2", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* key : {"\"controller\":\"pid\"", "\"motors\":false", "\"steps_completed\":2",
+                          "\"fell\":false", "\"step_length\":0.01", "\"step_time\":3.",
+                          "\"speed\":", "\"min_normal_force\":", "\"max_abs_integral\":[",
+                          "\"steps\":[{\"step\":1,", "\"theta_deviation\":",
+                          "\"thetadot_deviation\":", "\"parameters\":{\"controller\":\"pid\"",
+                          "\"succeeded\":true"})
+    EXPECT_THAT(r.out, HasSubstr(key));
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
+}
+
+TEST(CliTest, SemiQuadWalkUnderComputedTorqueWithMotorsLandsOnTheNominal) {
+  const CliRun r = Cli({"simulate", "semiquad-walker", "--set", "steps=2", "--set",
+                        "controller=computed-torque", "--set", "motors=on"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("controller = computed-torque, motors = on, steps = 2"));
+  EXPECT_THAT(r.out, HasSubstr("walked 2 steps"));
+  // The nominal step: 0.140357 m - 0.121734 m (docs/semiquad_model.md), 3.0798 s with the
+  // 0.5 s double support (tests/analysis/semiquad_walk_test.cc).
+  EXPECT_THAT(r.out, HasSubstr("step length       0.0186"));
+  EXPECT_THAT(r.out, HasSubstr("step time 3.079"));
+}
+
+TEST(CliTest, SemiQuadWalkWritesItsCsvWithTheNominalAndPlotsIt) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const std::string csv = (dir / "cli_test_semiquad.csv").string();
+  const std::string png = (dir / "cli_test_semiquad.png").string();
+  std::filesystem::remove(png);
+  const CliRun r = Cli({"simulate", "semiquad-walker", "--set", "steps=1", "--set",
+                        "controller=computed-torque", "--csv", csv, "--plot", png});
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream file(csv);
+  std::string header;
+  std::getline(file, header);
+  EXPECT_THAT(header, StartsWith("time,mode,q1,"));
+  EXPECT_THAT(header, HasSubstr(",stance_fz,rear_fx,rear_fz,theta_nominal,thetadot_nominal"));
+  EXPECT_GT(std::filesystem::file_size(png), 1000u);
+}
+
+TEST(CliTest, AFailedPlotIsStatusOneWithOneLine) {
+  const CliRun r = Cli({"simulate", "semiquad-walker", "--set", "steps=1", "--set",
+                        "controller=computed-torque", "--plot", "/nonexistent/dir/walk.png"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_THAT(r.err, StartsWith("poincare: --plot /nonexistent/dir/walk.png: gnuplot failed"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST(CliTest, SemiQuadStepToStepCycleOfComputedTorqueIsConstant) {
+  const CliRun r = Cli({"limit-cycle", "semiquad-walker", "--set", "controller=computed-torque",
+                        "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* key : {"\"converged\":true", "\"period\":3.079", "\"fixed_point\":[2.790",
+                          "\"multipliers\":[{\"re\":", "\"spectral_radius\":", "\"stable\":true",
+                          "\"iterations\":", "\"simulations\":", "\"note\":\"the kinematic double "
+                          "support puts the robot at the phase-3 start"})
+    EXPECT_THAT(r.out, HasSubstr(key));
+  // The map is constant: its multipliers are integration noise (measured 1.0e-8).
+  const size_t at = r.out.find("\"spectral_radius\":");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_LT(std::stod(r.out.substr(at + 18)), 1e-2);
+}
+
+TEST(CliTest, GaitCheckReproducesTheThesisPhaseBoundaries) {
+  const CliRun r = Cli({"gait-check", "semiquad", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* key : {"\"phases\":[{\"phase\":1,", "\"theta_start\":", "\"thetadot_start\":",
+                          "\"theta_end\":", "\"thetadot_end\":", "\"duration\":",
+                          "\"min_normal_force\":", "\"max_abs_integral\":", "\"ok\":true"})
+    EXPECT_THAT(r.out, HasSubstr(key));
+  // Phase 1 rests at 2.936873 and phase 3 at 0.237408 (docs/semiquad_gait.md; the thesis
+  // prints 2.9369 and 0.2374).
+  auto theta_end = [&](int phase) {
+    const size_t at = r.out.find("{\"phase\":" + std::to_string(phase) + ",");
+    const size_t key = r.out.find("\"theta_end\":", at);
+    return std::stod(r.out.substr(key + 12));
+  };
+  EXPECT_NEAR(theta_end(1), 2.936873, 1e-6);
+  EXPECT_NEAR(theta_end(3), 0.237408, 1e-6);
+  const CliRun table = Cli({"gait-check", "semiquad"});
+  ASSERT_EQ(table.status, 0) << table.err;
+  EXPECT_THAT(table.out, HasSubstr("SemiQuad Appendix B gait, reduced dynamics"));
+  EXPECT_THAT(table.out, HasSubstr("0.237408"));
+  EXPECT_THAT(table.out, HasSubstr("2.936873"));
+  EXPECT_EQ(Cli({"gait-check", "biped"}).err, "poincare: unknown gait 'biped'; the gaits are semiquad\n");
 }
 
 TEST(CliTest, HelpAndGraph) {

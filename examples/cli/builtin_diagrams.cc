@@ -12,6 +12,7 @@
 
 #include "cli.h"
 #include "poincare/analysis/parameter_sweep.h"
+#include "poincare/analysis/semiquad_transverse.h"
 #include "poincare/analysis/semiquad_walk.h"
 #include "poincare/analysis/system_paths.h"
 #include "poincare/diagrams/coupled_hoppers.h"
@@ -497,11 +498,14 @@ void RegisterVanDerPol(DiagramRegistry* registry) {
 }
 
 // ------------------------------------------------------------------------------------------
-// The laws `--set controller=NAME` offers, by SemiQuadControllerName(); a new law joins here.
+// The laws `--set controller=NAME` offers on the walker, by SemiQuadControllerName(); a new
+// law joins here. The choice after them, "transverse", is the periodic transverse LQR on the
+// orbit of analysis/semiquad_transverse.h (SemiQuadTransverseModel below).
 constexpr VirtualConstraintControlLaw kSemiQuadCliLaws[] = {
     VirtualConstraintControlLaw::kPidOnTimeReference,  // "pid", the default
     VirtualConstraintControlLaw::kComputedTorque,      // "computed-torque"
 };
+constexpr int kSemiQuadTransverseChoice = static_cast<int>(std::size(kSemiQuadCliLaws));
 
 class SemiQuadWalkerModel final : public ModelBase {
  public:
@@ -512,6 +516,8 @@ class SemiQuadWalkerModel final : public ModelBase {
         tolerance_(v.at("tolerance")) {
     POINCARE_THROW_UNLESS(v.at("steps") == std::floor(v.at("steps")), "steps = ", v.at("steps"),
                           " is not a whole number.");
+    POINCARE_THROW_UNLESS(v.at("push") == 1.0, "push = ", v.at("push"), " is offered with "
+                          "controller=transverse only; leave it at 1.");
     walker_ = MakeSemiQuadWalker(law_, motors_);
   }
   const System& get_system() const final { return walker_->get_diagram(); }
@@ -633,10 +639,78 @@ class SemiQuadWalkerModel final : public ModelBase {
   std::unique_ptr<diagrams::SemiQuadWalker> walker_;
 };
 
+// controller=transverse: the periodic transverse LQR (docs/transverse_linearization.md,
+// section 5) on its orbit, the Appendix B gait with the lines anchored at the switches and the
+// double support as a fixed displacement, so that landing errors reach the next step. The
+// study (linearization and periodic Riccati solution) takes 10-20 s to build.
+class SemiQuadTransverseModel final : public ModelBase {
+ public:
+  explicit SemiQuadTransverseModel(const ParameterValues& v)
+      : steps_(static_cast<int>(v.at("steps"))), push_(v.at("push")) {
+    POINCARE_THROW_UNLESS(v.at("steps") == std::floor(v.at("steps")), "steps = ", v.at("steps"),
+                          " is not a whole number.");
+    POINCARE_THROW_UNLESS(v.at("motors") == 0.0, "controller=transverse: motors=on is not "
+                          "offered (the transverse study's model has the rotors in its link "
+                          "inertias, as the walker's motors=off); use motors=off.");
+    POINCARE_THROW_UNLESS(v.at("tolerance") == 0.0, "controller=transverse: tolerance is "
+                          "fixed by the study (1e-10); leave it at 0.");
+    study_ = MakeSemiQuadTransverseStudy();
+    loop_ = MakeSemiQuadTransverseLoop(*study_, SemiQuadTransverseControl::kTransverseLqr);
+  }
+  const System& get_system() const final { return *loop_.diagram; }
+  std::unique_ptr<Context> MakeContext() const final { return loop_.context->Clone(); }
+  LimitCycleFinderOptions MakeFinderOptions() const final { return loop_.finder; }
+  void AddCycleReport(const LimitCycleSummary&, std::ostream* out, JsonValue* json) const final {
+    const std::string note =
+        "transverse LQR on the orbit of docs/transverse_linearization.md section 5 (Appendix "
+        "B lines anchored at the switches, double support as a fixed displacement); section "
+        "after the phase-4 landing, coordinates q1..q5";
+    if (out) *out << "  note              " << note << "\n";
+    if (json) json->Set("note", note);
+  }
+  std::optional<CliSimulateReport> Simulate(const std::string& csv_path) const final {
+    POINCARE_THROW_UNLESS(csv_path.empty(), "controller=transverse: --csv and --plot are not "
+                          "offered; the example semiquad_transverse --plot draws K(t) and "
+                          "x_perp.");
+    const SemiQuadPushResponse r = SimulateSemiQuadPush(
+        *study_, SemiQuadTransverseControl::kTransverseLqr, push_, steps_);
+    CliSimulateReport report;
+    report.succeeded = r.completed;
+    report.message = r.message;
+    JsonValue errors = JsonValue::Array();
+    for (double e : r.landing_errors) errors.Append(e);
+    report.json.Set("controller", "transverse");
+    report.json.Set("push_velocity_scale", push_);
+    report.json.Set("steps_requested", steps_);
+    report.json.Set("steps_completed", static_cast<int>(r.landing_errors.size()));
+    report.json.Set("fell", !r.completed);
+    report.json.Set("recovered", r.recovered);
+    report.json.Set("landing_errors", std::move(errors));
+    report.json.Set("message", r.message);
+    std::ostringstream text;
+    text.precision(6);
+    text << "  " << r.message << "\n  velocities scaled by " << push_
+         << " in the middle of phase 4; |q - q*| [rad] after each phase-4 landing:\n";
+    for (size_t k = 0; k < r.landing_errors.size(); ++k)
+      text << "    " << std::setw(4) << k + 1 << "  " << r.landing_errors[k] << "\n";
+    text << "  " << (r.recovered ? "recovered" : "not recovered") << " (last error below 1e-3 "
+         << "rad)\n";
+    report.text = text.str();
+    return report;
+  }
+
+ private:
+  int steps_;
+  double push_;
+  std::unique_ptr<SemiQuadTransverseStudy> study_;
+  SemiQuadTransverseLoop loop_;
+};
+
 void RegisterSemiQuadWalker(DiagramRegistry* registry) {
   std::vector<std::string> controllers;
   for (VirtualConstraintControlLaw law : kSemiQuadCliLaws)
     controllers.emplace_back(SemiQuadControllerName(law));
+  controllers.emplace_back("transverse");
   registry->Register(
       {.name = "semiquad-walker",
        .description = "the SemiQuad walking the Appendix B gait (Breivik's thesis, 3.6): "
@@ -653,8 +727,16 @@ void RegisterSemiQuadWalker(DiagramRegistry* registry) {
                       {.name = "tolerance", .default_value = 0.0,
                        .description = "integrator tolerance; 0: the command's own (simulate "
                                       "1e-8, limit-cycle 1e-10)",
-                       .min = 0.0, .max = 1e-3, .sweepable = false}},
-       .make = [](const ParameterValues& v) { return std::make_unique<SemiQuadWalkerModel>(v); }});
+                       .min = 0.0, .max = 1e-3, .sweepable = false},
+                      {.name = "push", .default_value = 1.0,
+                       .description = "simulate, controller=transverse: every velocity scaled "
+                                      "by this in the middle of the first phase 4 (1: none)",
+                       .min = -10.0, .max = 10.0, .sweepable = false}},
+       .make = [](const ParameterValues& v) -> std::unique_ptr<CliModel> {
+         if (static_cast<int>(v.at("controller")) == kSemiQuadTransverseChoice)
+           return std::make_unique<SemiQuadTransverseModel>(v);
+         return std::make_unique<SemiQuadWalkerModel>(v);
+       }});
 }
 
 }  // namespace

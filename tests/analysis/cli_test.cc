@@ -125,20 +125,24 @@ TEST(CliTest, WrongNamesValuesAndRangesAreOneLineErrors) {
 TEST(CliTest, ChoiceParametersTakeTheirNamesAndListThem) {
   const CliRun list = Cli({"list"});
   EXPECT_THAT(list.out, HasSubstr("controller      pid  the joint control law (one of: pid, "
-                                  "computed-torque)"));
+                                  "computed-torque, transverse)"));
   EXPECT_THAT(list.out, HasSubstr("(one of: off, on)"));
   EXPECT_THAT(Cli({"list", "--json"}).out,
               HasSubstr("{\"name\":\"controller\",\"default\":\"pid\",\"description\":\"the joint "
-                        "control law\",\"sweepable\":false,\"choices\":[\"pid\",\"computed-torque\"]}"));
+                        "control law\",\"sweepable\":false,\"choices\":[\"pid\","
+                        "\"computed-torque\",\"transverse\"]}"));
   EXPECT_THAT(Cli({"simulate", "semiquad-walker", "--help"}).out,
-              HasSubstr("(one of: pid, computed-torque)"));
+              HasSubstr("(one of: pid, computed-torque, transverse)"));
 }
 
 TEST(CliTest, AWrongChoiceIsAOneLineErrorListingTheValidOnes) {
   const CliRun r = Cli({"simulate", "semiquad-walker", "--set", "controller=lqr"});
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.err, "poincare: --set controller=lqr: controller must be one of pid, "
-                   "computed-torque\n");
+                   "computed-torque, transverse\n");
+  const CliRun push = Cli({"simulate", "semiquad-walker", "--set", "push=2"});
+  EXPECT_EQ(push.status, 2);
+  EXPECT_THAT(push.err, HasSubstr("push = 2 is offered with controller=transverse only"));
   const CliRun sweep = Cli({"sweep", "semiquad-walker", "--param", "motors=0:1:2"});
   EXPECT_EQ(sweep.status, 2);
   EXPECT_THAT(sweep.err, HasSubstr("cannot be swept"));
@@ -191,6 +195,20 @@ TEST(CliTest, AFailedPlotIsStatusOneWithOneLine) {
   EXPECT_EQ(r.status, 1);
   EXPECT_THAT(r.err, StartsWith("poincare: --plot /nonexistent/dir/walk.png: gnuplot failed"));
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+// The transverse LQR's step-to-step cycle (docs/transverse_linearization.md, section 5):
+// period 2.58566263574 s of single support, all multipliers below 1e-6 (measured 6.0e-7).
+TEST(CliTest, SemiQuadTransverseStepToStepCycleIsStable) {
+  const CliRun r = Cli({"limit-cycle", "semiquad-walker", "--set", "controller=transverse",
+                        "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* key : {"\"converged\":true", "\"period\":2.58566", "\"stable\":true",
+                          "\"multipliers\":[{\"re\":", "\"note\":\"transverse LQR"})
+    EXPECT_THAT(r.out, HasSubstr(key));
+  const size_t at = r.out.find("\"spectral_radius\":");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_LT(std::stod(r.out.substr(at + 18)), 1e-5);
 }
 
 TEST(CliTest, SemiQuadStepToStepCycleOfComputedTorqueIsConstant) {

@@ -128,20 +128,25 @@ void LeafContext::InvalidateAllCacheEntries() const {
       parent_context()->OnSubsystemOutputInvalidated(index_in_parent(), j);
 }
 
+// The callers test `valid` before the call: most entries a walk reaches are invalid
+// already (the walk stops there), and the test is cheaper than the call.
 void LeafContext::InvalidateSource(Source source) const {
   const int bit = std::countr_zero(static_cast<std::uint32_t>(source));
-  for (int c : dependents_->of_source[bit]) InvalidateEntry(c);
+  for (int c : dependents_->of_source[bit])
+    if (cache_[c].valid) InvalidateEntry(c);
 }
 
 void LeafContext::InvalidateInput(int index) const {
-  for (int c : dependents_->of_input[index]) InvalidateEntry(c);
+  for (int c : dependents_->of_input[index])
+    if (cache_[c].valid) InvalidateEntry(c);
 }
 
 void LeafContext::InvalidateEntry(int cache_index) const {
   CacheValue& value = cache_[cache_index];
   if (!value.valid) return;
   value.valid = false;
-  for (int d : dependents_->of_cache[cache_index]) InvalidateEntry(d);
+  for (int d : dependents_->of_cache[cache_index])
+    if (cache_[d].valid) InvalidateEntry(d);
   const int port = leaf_system_->get_cache_entry(cache_index).output_port_index;
   if (port >= 0 && parent_context() != nullptr)
     parent_context()->OnSubsystemOutputInvalidated(index_in_parent(), port);

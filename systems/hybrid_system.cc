@@ -50,8 +50,10 @@ LeafContext& HybridSystem::GetMyMutableLeafContext(Context* context, const char*
 
 int HybridSystem::ReadMode(const LeafContext& context, const char* function) const {
   const double value = context.get_discrete_state(0)[0];
-  const int mode = static_cast<int>(std::lround(value));
-  POINCARE_THROW_UNLESS(std::isfinite(value) && value == mode && mode >= 0 && mode < num_modes(),
+  // The range check first makes the cast defined (and cheaper than rounding).
+  const bool in_range = value >= 0.0 && value < static_cast<double>(num_modes());
+  const int mode = in_range ? static_cast<int>(value) : -1;
+  POINCARE_THROW_UNLESS(in_range && value == mode,
                         function, ": system '", GetPathName(), "' holds mode value ", value,
                         " in discrete-state group 0, which is not a mode index 0 .. ",
                         num_modes() - 1, ". Set it with HybridSystem::SetMode().");

@@ -63,8 +63,9 @@ LinearSystem::LinearSystem(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
     DeclareVectorOutputPort(
         "y", p,
         [this, feedthrough](const LeafContext& context, Eigen::VectorXd* y) {
-          *y = C_ * context.get_continuous_state();
-          if (feedthrough) *y += D_ * get_input_port(0).Eval(context);
+          // noalias(): the products go straight into y, with no temporary to allocate.
+          y->noalias() = C_ * context.get_continuous_state();
+          if (feedthrough) y->noalias() += D_ * get_input_port(0).Eval(context);
         },
         std::move(prerequisites));
   }
@@ -79,8 +80,8 @@ void LinearSystem::set_default_state(const Eigen::VectorXd& x0) {
 
 void LinearSystem::DoCalcTimeDerivatives(const LeafContext& context,
                                          Eigen::VectorXd* derivatives) const {
-  *derivatives = A_ * context.get_continuous_state();
-  if (num_inputs() > 0) *derivatives += B_ * get_input_port(0).Eval(context);
+  derivatives->noalias() = A_ * context.get_continuous_state();
+  if (num_inputs() > 0) derivatives->noalias() += B_ * get_input_port(0).Eval(context);
 }
 
 }  // namespace poincare

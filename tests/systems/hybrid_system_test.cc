@@ -56,6 +56,26 @@ TEST(HybridSystemTest, TransitionsFireOnlyInTheirSourceMode) {
   EXPECT_EQ(clock.GetModeName(simulator.get_context()), "a");
 }
 
+TEST(HybridSystemTest, PeriodicLoggingKeepsResetsAtTheCrossing) {
+  // As TransitionsFireOnlyInTheirSourceMode, with a log period that is no divisor of the
+  // event times and steps up to 0.4 s: every reset acts on the crossing's state, so at
+  // t = 2.7 (mode a since 2.5, x = 0.5 there) x = 0.7 exactly as without the log.
+  TwoModeClock clock;
+  SimulatorOptions options = TightOptions();
+  options.integrator.max_step_sec = 0.4;
+  options.log_period_sec = 0.03;
+  Simulator simulator(clock, options);
+  simulator.EnableStateLogging();
+  ASSERT_TRUE(simulator.AdvanceTo(2.7).succeeded());
+  const EventLog& log = simulator.get_event_log();
+  ASSERT_EQ(log.size(), 4);
+  EXPECT_NEAR(log[0].state_before[0], 1.0, 1e-11);
+  EXPECT_EQ(log[0].state_after[0], 0.0);
+  EXPECT_NEAR(log[1].state_before[0], 0.5, 1e-11);
+  EXPECT_NEAR(simulator.get_context().CopyContinuousStateVector()[0], 0.7, 1e-11);
+  EXPECT_EQ(clock.GetModeName(simulator.get_context()), "a");
+}
+
 TEST(HybridSystemTest, ResetRunsBeforeTheModeChanges) {
   TwoModeClock clock;
   auto context = clock.CreateDefaultContext();

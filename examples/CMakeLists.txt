@@ -5,6 +5,12 @@ foreach(src IN LISTS _examples)
   add_executable(${name} "${src}")
   target_compile_options(${name} PRIVATE ${POINCARE_WARNING_FLAGS})
   target_link_libraries(${name} PRIVATE poincare_diagrams poincare_analysis)
+  # Each example runs in the test suite (label "examples") with its JSON report, so an
+  # example that stops working fails CI.
+  if(POINCARE_BUILD_TESTS)
+    add_test(NAME example_${name} COMMAND ${name} --json)
+    set_tests_properties(example_${name} PROPERTIES LABELS examples)
+  endif()
 endforeach()
 # Subfolders with their own CMakeLists.txt: the command-line tool (cli/), the testing
 # toolkit's worked example (testing/), and others.

@@ -640,7 +640,7 @@ std::string LimitCycleSummary::BriefReport() const {
       }
       out << (shown++ ? ", " : "") << FormatComplex(floquet_multipliers[i], 6);
     }
-    if (zeros > 0) out << " and " << zeros << " below " << floor;
+    if (zeros > 0) out << " and " << zeros << " below " << std::setprecision(2) << floor;
     out << std::setprecision(6) << "; spectral radius " << spectral_radius << ": "
         << (is_stable() ? "stable" : "unstable");
   }

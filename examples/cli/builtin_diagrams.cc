@@ -11,6 +11,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "cli.h"
+#include "poincare/analysis/coupled_hoppers_section.h"
 #include "poincare/analysis/parameter_sweep.h"
 #include "poincare/analysis/semiquad_transverse.h"
 #include "poincare/analysis/semiquad_walk.h"
@@ -91,24 +92,6 @@ Eigen::VectorXcd SortedByMagnitude(Eigen::VectorXcd v) {
   return v;
 }
 
-// The coupled hoppers' section: hopper 1's bottom, after its reset, with every state element
-// that differs between points of the section (the reset's record, hopper 2's state and record,
-// the time of phase 2's last crossing). Redundant coordinates add zero multipliers only.
-PoincareSection CoupledHopperSection() {
-  PoincareSection s = PoincareSection::AtGuard("hopper1/bottom");
-  s.AddContinuousCoordinate("hopper1/x")
-      .AddDiscreteCoordinate("hopper1", 1, 0)
-      .AddDiscreteCoordinate("hopper1", 1, 2)
-      .AddDiscreteCoordinate("hopper1", 1, 3)
-      .AddContinuousCoordinate("hopper2/x")
-      .AddContinuousCoordinate("hopper2/xdot")
-      .AddDiscreteCoordinate("hopper2", 1, 0)
-      .AddDiscreteCoordinate("hopper2", 1, 1, DiscreteCoordinateKind::kTimeRelative)
-      .AddDiscreteCoordinate("hopper2", 1, 2)
-      .AddDiscreteCoordinate("hopper2", 1, 3)
-      .AddDiscreteCoordinate("phase2", 0, 0, DiscreteCoordinateKind::kTimeRelative);
-  return s;
-}
 
 // ------------------------------------------------------------------------------------------
 class SingleHopperModel final : public ModelBase {
@@ -198,7 +181,7 @@ class CoupledHoppersModel final : public ModelBase {
   }
   LimitCycleFinderOptions MakeFinderOptions() const final {
     LimitCycleFinderOptions o;
-    o.section = CoupledHopperSection();
+    o.section = MakeCoupledHoppersSection();
     o.warmup_crossings = 2;
     return o;
   }

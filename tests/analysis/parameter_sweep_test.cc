@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "poincare/analysis/basin_sampler.h"
+#include "poincare/analysis/coupled_hoppers_section.h"
 #include "poincare/diagrams/coupled_hoppers.h"
 #include "poincare/diagrams/two_ball_juggler.h"
 #include "poincare/models/hopper_return_map_system.h"
@@ -140,14 +141,7 @@ TEST(SectionThreeFourTest, TheDiagramLosesStabilityWhereTheExactMapDoesNotMap17)
     LeafContext& coupler = c->GetMutableLeafContext(4);
     coupler.SetNumericParameter(3, Eigen::VectorXd::Constant(1, k_s / (2 * std::numbers::pi)));
   }});
-  options.finder.section = PoincareSection::AtGuard("hopper1/bottom");
-  options.finder.section.AddContinuousCoordinate("hopper1/x")
-      .AddDiscreteCoordinate("hopper1", 1, 0).AddDiscreteCoordinate("hopper1", 1, 2)
-      .AddDiscreteCoordinate("hopper1", 1, 3).AddContinuousCoordinate("hopper2/x")
-      .AddContinuousCoordinate("hopper2/xdot").AddDiscreteCoordinate("hopper2", 1, 0)
-      .AddDiscreteCoordinate("hopper2", 1, 1, DiscreteCoordinateKind::kTimeRelative)
-      .AddDiscreteCoordinate("hopper2", 1, 2).AddDiscreteCoordinate("hopper2", 1, 3)
-      .AddDiscreteCoordinate("phase2", 0, 0, DiscreteCoordinateKind::kTimeRelative);
+  options.finder.section = MakeCoupledHoppersSection();
   LimitCycleFinderOptions first = options.finder;
   first.warmup_crossings = 2;
   std::unique_ptr<Context> context;

@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "poincare/analysis/coupled_hoppers_section.h"
 #include "poincare/analysis/limit_cycle_finder.h"
 #include "poincare/diagrams/coupled_hoppers.h"
 #include "poincare/diagrams/two_ball_juggler.h"
@@ -20,32 +21,13 @@ namespace {
 using poincare::testing::AreNearInAnyOrder;
 using poincare::testing::IsNear;
 
-// The section of map (17): hopper 1's bottom, after its reset. The coordinates are every state
-// element that differs between points of the section: hopper 1's bottom and the record its
-// reset writes (thrust factor, set-point), hopper 2's state and cycle record, and the time of
-// phase 2's last crossing (relative to now).
-PoincareSection HopperSection() {
-  PoincareSection s = PoincareSection::AtGuard("hopper1/bottom");
-  s.AddContinuousCoordinate("hopper1/x")
-      .AddDiscreteCoordinate("hopper1", 1, 0)   // x_b,1 (as recorded by the reset)
-      .AddDiscreteCoordinate("hopper1", 1, 2)   // tau_1
-      .AddDiscreteCoordinate("hopper1", 1, 3)   // k_1
-      .AddContinuousCoordinate("hopper2/x")
-      .AddContinuousCoordinate("hopper2/xdot")
-      .AddDiscreteCoordinate("hopper2", 1, 0)   // x_b,2
-      .AddDiscreteCoordinate("hopper2", 1, 1, DiscreteCoordinateKind::kTimeRelative)  // t_b,2
-      .AddDiscreteCoordinate("hopper2", 1, 2)   // tau_2
-      .AddDiscreteCoordinate("hopper2", 1, 3)   // k_2
-      .AddDiscreteCoordinate("phase2", 0, 0, DiscreteCoordinateKind::kTimeRelative);  // t_c,2
-  return s;
-}
 
 // The cycle of the composed diagram at Figure 2's parameters, with a reference run.
 class CoupledHoppersCycleTest : public ::testing::Test {
  protected:
   void SetUp() override {
     context_ = hoppers_.get_diagram().CreateDefaultContext();
-    options_.section = HopperSection();
+    options_.section = MakeCoupledHoppersSection();
     options_.warmup_crossings = 2;
   }
   // The exact 5-D section map's multipliers at its fixed point (T, 1/2, T, k_b, k_b)

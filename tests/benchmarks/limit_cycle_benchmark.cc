@@ -6,7 +6,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "hopper_section.h"
+#include "poincare/analysis/coupled_hoppers_section.h"
 #include "poincare/analysis/limit_cycle_finder.h"
 #include "poincare/analysis/parameter_sweep.h"
 #include "poincare/diagrams/coupled_hoppers.h"
@@ -20,7 +20,7 @@ void FindHoppers(benchmark::State& state, JacobianMethod method) {
   const diagrams::CoupledHoppers hoppers;  // Figure 2: omega = 6, beta = 0.1, k_b = -2, k_s = 0.1
   const auto context = hoppers.get_diagram().CreateDefaultContext();
   LimitCycleFinderOptions options;
-  options.section = benchmarks::CoupledHoppersSection();
+  options.section = MakeCoupledHoppersSection();
   options.warmup_crossings = 2;
   options.jacobian.method = method;
   LimitCycleSummary summary;
@@ -94,7 +94,7 @@ void BM_SweepCoupledHoppersKs(benchmark::State& state) {
         3, Eigen::VectorXd::Constant(1, k_s / (2 * std::numbers::pi)));  // coupler/kappa_2
   };
   options.axes.push_back(axis);
-  options.finder.section = benchmarks::CoupledHoppersSection();
+  options.finder.section = MakeCoupledHoppersSection();
   options.finder.warmup_crossings = 2;
   options.num_threads = static_cast<int>(state.range(0));
   options.continuation = state.range(1) != 0;

@@ -22,7 +22,7 @@
 
 #include <Eigen/Dense>
 
-#include "../hopper_section.h"
+#include "poincare/analysis/coupled_hoppers_section.h"
 #include "hand_event_loop.h"
 #include "poincare/analysis/limit_cycle_finder.h"
 #include "poincare/diagrams/coupled_hoppers.h"
@@ -281,7 +281,7 @@ int RunLimitCycle(const Args& args) {
   const diagrams::CoupledHoppers hoppers;
   const auto context = hoppers.get_diagram().CreateDefaultContext();
   LimitCycleFinderOptions options;
-  options.section = benchmarks::CoupledHoppersSection();
+  options.section = MakeCoupledHoppersSection();
   options.warmup_crossings = 2;
   options.compute_monodromy = false;
   LimitCycleSummary summary;

@@ -16,6 +16,7 @@ namespace poincare {
 using diagrams::CalcSemiQuadSwingFootKinematics;
 using diagrams::SemiQuadDoubleSupport;
 using diagrams::SemiQuadLandingVelocity;
+using diagrams::SemiQuadRearContact;
 using diagrams::SemiQuadNominalPhase;
 using diagrams::SemiQuadWalker;
 using diagrams::SemiQuadWalkerMode;
@@ -64,11 +65,12 @@ double MaxAbsIntegral(const ReducedDynamics& dynamics, double theta0, bool incre
 }  // namespace
 
 std::vector<SemiQuadNominalPhase> MakeSemiQuadNominalPhases(const MultibodyModel& model,
-                                                            double sample_period_sec) {
+                                                            double sample_period_sec,
+                                                            double phase3_start_theta) {
   // Phase 3 from rest at (B.7), 4 from its rest, 1 from rest at (B.1), 2 from its rest
   // (docs/semiquad_gait.md, "How the gait check runs the gait").
   std::vector<SemiQuadNominalPhase> out(4);
-  double theta0 = models::GetSemiQuadGaitPhase(3).theta_begin_rad;
+  double theta0 = phase3_start_theta;
   for (int k : {3, 4, 1, 2}) {
     if (k == 1) theta0 = models::GetSemiQuadGaitPhase(1).theta_begin_rad;
     const ReducedDynamics dynamics =
@@ -106,7 +108,8 @@ std::vector<SemiQuadNominalPhase> MakeSemiQuadNominalPhases(const MultibodyModel
 void AddSemiQuadNominalPhases(SemiQuadWalkerOptions* options) {
   if (!options->nominal_phases.empty()) return;
   const SemiQuadWalkerPlant plant(options->model, options->plant);
-  options->nominal_phases = MakeSemiQuadNominalPhases(plant.model());
+  options->nominal_phases =
+      MakeSemiQuadNominalPhases(plant.model(), 1e-3, plant.phase3_start_theta());
 }
 
 SemiQuadWalkerOptions MakeSemiQuadWalkerOptionsWithNominalPhases(VirtualConstraintControlLaw law,
@@ -143,7 +146,7 @@ std::vector<std::string> SemiQuadWalkReport::CsvColumns() {
 
 std::unique_ptr<Context> MakeSemiQuadWalkStartContext(const SemiQuadWalker& walker) {
   auto context = walker.get_diagram().CreateDefaultContext();
-  walker.SetStateOnConstraint(context.get(), 3, models::GetSemiQuadGaitPhase(3).theta_begin_rad,
+  walker.SetStateOnConstraint(context.get(), 3, walker.get_plant().phase3_start_theta(),
                               0.0);  // (B.7), from rest
   return context;
 }
@@ -168,6 +171,7 @@ SemiQuadWalkReport SimulateSemiQuadWalk(const SemiQuadWalkOptions& options) {
                                                                                : "dynamic";
   report.steps_requested = options.steps;
   report.min_normal_force_by_mode_N.fill(kInf);
+  report.min_rear_normal_force_N = kInf;
 
   // Each phase's theta range: the nominal's, widened by the margin.
   std::array<std::pair<double, double>, 4> range;
@@ -195,10 +199,11 @@ SemiQuadWalkReport SimulateSemiQuadWalk(const SemiQuadWalkOptions& options) {
       if (fz <= 0.0) why << "the stance foot's normal force fell to " << fz << " N";
     }
     if (mode == kDoubleSupportMode && std::isfinite(rear_fz)) {
-      report.min_normal_force_by_mode_N[mode] =
-          std::min(report.min_normal_force_by_mode_N[mode], rear_fz);
-      // The rear foot lifts off at rear_fz = 0 (the plant's guard); below is a pull.
-      if (rear_fz < -1e-6) why << "the rear foot's normal force fell to " << rear_fz << " N";
+      report.min_rear_normal_force_N = std::min(report.min_rear_normal_force_N, rear_fz);
+      // The rear foot lifts off at rear_fz = 0 (the plant's guard); below is a pull, which
+      // only a bilateral contact can give.
+      if (rear_fz < -1e-6 && options.walker.plant.rear_contact == SemiQuadRearContact::kUnilateral)
+        why << "the rear foot's normal force fell to " << rear_fz << " N";
     }
     if (mode < 4 && (theta < range[mode].first || theta > range[mode].second))
       why << "theta = " << theta << " left phase " << mode + 1 << "'s range ["
@@ -380,6 +385,9 @@ JsonValue SemiQuadWalkReport::ToJson() const {
       .Set("min_normal_force", std::isfinite(min_normal_force_N) ? JsonValue(min_normal_force_N)
                                                                  : JsonValue())
       .Set("min_normal_force_by_mode", by_mode)
+      .Set("min_rear_normal_force", std::isfinite(min_rear_normal_force_N)
+                                        ? JsonValue(min_rear_normal_force_N)
+                                        : JsonValue())
       .Set("max_abs_integral", integral)
       .Set("deviation_growth", deviation_growth)
       .Set("steps", steps_json);

@@ -30,14 +30,18 @@
 namespace poincare {
 
 /// The nominal phases of the Appendix B gait on `model` (phases 1..4 in this order): phase
-/// 3 from rest at 0.35 (B.7) to rest, phase 4 from there to the foot contact (3.4), phase 1
-/// from rest at 2.7900 (B.1) to rest, phase 2 from there to the foot contact; the readings
-/// of docs/semiquad_gait.md. Sampled every `sample_period_sec` [s].
+/// 3 from rest at `phase3_start_theta` (0.35 of (B.7); the dynamic double support ends at
+/// 0.352748, SemiQuadWalkerPlant::phase3_start_theta()) to rest, phase 4 from there to the
+/// foot contact (3.4), phase 1 from rest at 2.7900 (B.1) to rest, phase 2 from there to the
+/// foot contact; the readings of docs/semiquad_gait.md. Sampled every `sample_period_sec` [s].
 /// @throws std::exception if a phase does not end as designed within 5 s.
 std::vector<diagrams::SemiQuadNominalPhase> MakeSemiQuadNominalPhases(
-    const MultibodyModel& model, double sample_period_sec = 1e-3);
+    const MultibodyModel& model, double sample_period_sec = 1e-3,
+    double phase3_start_theta = 0.35);
 
-/// Fills options->nominal_phases (MakeSemiQuadNominalPhases() on options->model) if empty.
+/// Fills options->nominal_phases (MakeSemiQuadNominalPhases() on options->model, phase 3
+/// from the plant's phase3_start_theta()) if empty.
+
 void AddSemiQuadNominalPhases(diagrams::SemiQuadWalkerOptions* options);
 
 /// diagrams::MakeSemiQuadWalkerOptions(law, motors) with the nominal phases: ready for any
@@ -99,9 +103,11 @@ struct SemiQuadWalkReport {
   double step_length_m = -1.0;     ///< mean forward motion of the stance foot per step [m]
   double step_time_sec = -1.0;     ///< mean time between phase-4 to phase-1 switches [s]
   double speed_m_per_s = -1.0;     ///< step_length_m / step_time_sec
-  double min_normal_force_N{};     ///< over single support (stance foot) and double support
-                                   ///< (both feet, where modelled) [N]
-  std::array<double, 5> min_normal_force_by_mode_N{};  ///< phases 1-4, double support
+  double min_normal_force_N{};     ///< the stance (front) foot's, over all modes [N]
+  std::array<double, 5> min_normal_force_by_mode_N{};  ///< phases 1-4, double support (front foot)
+  /// The rear foot's in the dynamic double support [N] (+inf where not modelled); negative
+  /// is a pull (SemiQuadRearContact::kBilateral).
+  double min_rear_normal_force_N{};
   std::array<double, 4> max_abs_integral{};            ///< per phase [rad^2/s^2]
   std::vector<SemiQuadStepRecord> steps;
   /// max |deviation(step k)| / max |deviation(step 1)| over (theta, theta'); <= 1 when the
@@ -118,7 +124,8 @@ struct SemiQuadWalkReport {
 
   /// {"controller", "motors", "double_support", "steps_requested", "steps_completed",
   /// "fell", "zeno", "fall_reason", "message", "final_time", "step_length", "step_time",
-  /// "speed", "min_normal_force", "min_normal_force_by_mode", "max_abs_integral" (phases
+  /// "speed", "min_normal_force", "min_normal_force_by_mode", "min_rear_normal_force" (null
+  /// where not modelled), "max_abs_integral" (phases
   /// 1-4), "deviation_growth", "steps": [{"step", "time", "theta", "thetadot",
   /// "theta_deviation", "thetadot_deviation"}]}.
   JsonValue ToJson() const;

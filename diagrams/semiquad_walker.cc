@@ -140,6 +140,30 @@ void CalcSemiQuadDoubleSupportDynamics(const ManipulatorDynamics& dynamics,
   if (lambda != nullptr) *lambda = x.tail(2);
 }
 
+SemiQuadWalkerPlantOptions MakeSemiQuadDynamicDoubleSupportOptions(double duration_sec) {
+  SemiQuadWalkerPlantOptions o;
+  o.double_support = SemiQuadDoubleSupport::kDynamic;
+  o.rear_contact = SemiQuadRearContact::kBilateral;
+  o.double_support_duration_sec = duration_sec;
+  return o;
+}
+
+double CalcSemiQuadPhase3GroundTheta() {
+  const VirtualConstraint phase3 = MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(3));
+  const auto foot_height = [&](double theta) {
+    Eigen::VectorXd q;
+    phase3.CalcConfiguration(theta, &q, nullptr, nullptr);
+    return models::CalcSemiQuadSwingFootHeight(ToSemiQuad(q));
+  };
+  // The foot is 2.8 mm up at 0.35 and below the ground at 0.36 (it falls as theta grows).
+  double above = 0.35, below = 0.36;
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (above + below);
+    (foot_height(mid) > 0.0 ? above : below) = mid;
+  }
+  return 0.5 * (above + below);
+}
+
 VirtualConstraint MakeSemiQuadPhaseConstraint(const models::SemiQuadGaitPhase& phase) {
   std::vector<ConstraintCurve> curves;
   for (int i = 0; i < 4; ++i) {
@@ -192,9 +216,11 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
       *f = Eigen::Vector2d(f_W.x(), f_W.z());
     });
   };
+  phase3_start_theta_ = options_.double_support == SemiQuadDoubleSupport::kDynamic
+                            ? CalcSemiQuadPhase3GroundTheta()
+                            : models::GetSemiQuadGaitPhase(3).theta_begin_rad;
   MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(3))
-      .CalcConfiguration(models::GetSemiQuadGaitPhase(3).theta_begin_rad, &phase3_start_, nullptr,
-                         nullptr);
+      .CalcConfiguration(phase3_start_theta_, &phase3_start_, nullptr, nullptr);
 
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(10);
   x0.head(5) = phase3_start_;
@@ -338,15 +364,16 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
                                      DoubleSupportRecord(c->get_time(), x.head(5)));
                  set_mode(c, SemiQuadWalkerMode::kDoubleSupport);
                });
-  // Double support ends when its path time has passed, or (dynamic) when the rear foot's
-  // normal force falls through zero first: the rear foot lifts off.
+  // Double support ends when its path time has passed, or (dynamic, unilateral contact)
+  // when the rear foot's normal force falls through zero first: the rear foot lifts off.
   DeclareGuard("double_support_to_phase3", CrossingDirection::kFalling,
                in_mode(SemiQuadWalkerMode::kDoubleSupport, 1.0,
                        [this](const LeafContext& c) {
                          const double remaining = options_.double_support_duration_sec -
                                                   (c.get_time() -
                                                    c.get_discrete_state(kDoubleSupportGroup)[0]);
-                         if (options_.double_support == SemiQuadDoubleSupport::kKinematic)
+                         if (options_.double_support == SemiQuadDoubleSupport::kKinematic ||
+                             options_.rear_contact == SemiQuadRearContact::kBilateral)
                            return remaining;
                          return std::min(remaining, EvalCacheVector(c, vdot_cache_)[6]);
                        }),
@@ -536,10 +563,6 @@ SemiQuadDoubleSupportController::SemiQuadDoubleSupportController(const SemiQuadW
       target_(plant.phase3_start().head(3)),
       kp_(kp),
       kd_(kd) {
-  Eigen::VectorXd q_a;
-  MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(3))
-      .CalcConfiguration(kApproachTheta, &q_a, nullptr, nullptr);
-  approach_ = q_a.head(3);
   POINCARE_THROW_UNLESS(std::isfinite(kp) && std::isfinite(kd) && kp > 0 && kd > 0,
                         "SemiQuadDoubleSupportController: kp = ", kp, " and kd = ", kd,
                         "; expected both finite and > 0 [1/s^2], [1/s].");
@@ -574,16 +597,32 @@ SemiQuadDoubleSupportController::SemiQuadDoubleSupportController(const SemiQuadW
           return p;
         }();
         Eigen::VectorXd a0, col;
+        Eigen::Vector2d l0, l_col;
         CalcSemiQuadDoubleSupportDynamics(dynamics_, x.head(5), x.tail(5), Eigen::VectorXd::Zero(4),
-                                          anchor, rate_per_sec_, &a0, nullptr);
-        Eigen::Matrix<double, 3, 4> A;
+                                          anchor, rate_per_sec_, &a0, &l0);
+        Eigen::Matrix4d K;  // rows: q1'', q2'', q3'' (the motion), the squeeze
+        Eigen::Matrix<double, 2, 4> L;
         for (int i = 0; i < 4; ++i) {
           CalcSemiQuadDoubleSupportDynamics(dynamics_, x.head(5), x.tail(5),
                                             Eigen::VectorXd::Unit(4, i), anchor, rate_per_sec_,
-                                            &col, nullptr);
-          A.col(i) = (col - a0).head(3);
+                                            &col, &l_col);
+          K.block<3, 1>(0, i) = (col - a0).head(3);
+          L.col(i) = l_col - l0;
         }
-        *u = A.completeOrthogonalDecomposition().solve(w - a0.head(3));
+        // The motion alone fixes v' and so the total ground force m (a_cm - g); its
+        // friction ratio r is the rear foot's target: lambda_x - r lambda_z = 0.
+        const Eigen::Vector4d u_motion = K.topRows(3).completeOrthogonalDecomposition().solve(
+            Eigen::Vector3d(w - a0.head(3)));
+        Eigen::VectorXd vdot;
+        CalcSemiQuadDoubleSupportDynamics(dynamics_, x.head(5), x.tail(5), u_motion, anchor,
+                                          rate_per_sec_, &vdot, nullptr);
+        Eigen::Vector2d f_total;
+        dynamics_.calc_ground_reaction(x.head(5), x.tail(5), vdot, &f_total);
+        const double r = f_total.x() / f_total.y();
+        K.row(3) = L.row(0) - r * L.row(1);
+        Eigen::Vector4d rhs;
+        rhs << w - a0.head(3), r * l0.y() - l0.x();
+        *u = K.partialPivLu().solve(rhs);
       },
       Prerequisites().AndInput(0).AndInput(1).AndInput(2).AndInput(3).AndInput(4));
   DeclareVectorOutputPort(
@@ -606,23 +645,13 @@ void SemiQuadDoubleSupportController::CalcPath(const Eigen::Ref<const Eigen::Vec
                                                double time_sec, Eigen::Vector3d* q,
                                                Eigen::Vector3d* qdot,
                                                Eigen::Vector3d* qddot) const {
-  // Stage A (0 .. T_A): rest to rest from the landing pose to the phase-3 constraint at
-  // theta_A; stage B (T_A .. T): along the constraint from theta_A to its start 0.35.
-  const double T = duration_sec_, T_a = approach_fraction_ * T;
-  const bool stage_a = time_sec < T_a;
-  const double t0 = stage_a ? 0.0 : T_a, span = stage_a ? T_a : T - T_a;
-  const double tau = std::clamp((time_sec - t0) / span, 0.0, 1.0);
+  // Rest to rest along the straight line from the landing pose to the phase-3 start.
+  const double tau = std::clamp(time_sec / duration_sec_, 0.0, 1.0);
   const double s = Smooth(tau);
-  const double ds = 30.0 * tau * tau * (1 - tau) * (1 - tau) / span;        // s' [1/s]
-  const double dds = 60.0 * tau * (1 - tau) * (1 - 2 * tau) / (span * span);  // s'' [1/s^2]
-  Eigen::Vector3d from, delta;
-  if (stage_a) {
-    from = q_start.head(3);
-    delta = approach_ - from;
-  } else {
-    from = approach_;
-    delta = target_ - approach_;  // a straight segment of the (linear) phase-3 constraint
-  }
+  const double ds = 30.0 * tau * tau * (1 - tau) * (1 - tau) / duration_sec_;  // s' [1/s]
+  const double dds =
+      60.0 * tau * (1 - tau) * (1 - 2 * tau) / (duration_sec_ * duration_sec_);  // s'' [1/s^2]
+  const Eigen::Vector3d from = q_start.head(3), delta = target_ - from;
   if (q != nullptr) *q = from + s * delta;
   if (qdot != nullptr) *qdot = ds * delta;
   if (qddot != nullptr) *qddot = dds * delta;

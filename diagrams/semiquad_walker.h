@@ -49,11 +49,23 @@ enum class SemiQuadLandingVelocity {
 enum class SemiQuadDoubleSupport {
   /// Both feet on the ground as dynamics: the 5-coordinate robot with the rear foot held by
   /// a holonomic contact constraint (2 contact forces), so 3 degrees of freedom driven by the
-  /// 4 joint torques (SemiQuadDoubleSupportController). The default.
+  /// 4 joint torques (SemiQuadDoubleSupportController).
   kDynamic,
   /// A prescribed path that ignores the torques and the forces of the closed chain, ending
-  /// exactly at the phase-3 start (the step-to-step map is then constant).
+  /// exactly at the phase-3 start (the step-to-step map is then constant). The default.
   kKinematic,
+};
+
+/// What the ground does to the rear foot in the dynamic double support.
+enum class SemiQuadRearContact {
+  /// The ground can only push: the double support ends (the rear foot lifts off) when the
+  /// rear normal force falls through zero.
+  kUnilateral,
+  /// The ground holds the foot (it may pull) until the reconfiguration's time has passed.
+  /// The Appendix B gait needs this: its phase-3 start has the mass centre 7.2 mm ahead of
+  /// the front foot, which no motion on two unilateral point contacts reaches at rest
+  /// (docs/semiquad_gait.md, "Why the phase-3 start cannot be reached on two feet").
+  kBilateral,
 };
 
 /// Options of SemiQuadWalkerPlant.
@@ -65,7 +77,15 @@ struct SemiQuadWalkerPlantOptions {
   /// kDynamic: the contact constraint's drift is held by Baumgarte stabilization,
   /// p'' = -2 a p' - a^2 (p - p0) for the rear foot p, with this a [1/s].
   double contact_stabilization_rate_per_sec = 20.0;
+  /// kDynamic: whether the rear foot lifts off when its normal force reaches zero.
+  SemiQuadRearContact rear_contact = SemiQuadRearContact::kUnilateral;
 };
+
+/// Plant options for the double support as dynamics that the Appendix B gait can walk
+/// with: kDynamic, the rear foot held (kBilateral: it pulls, about 12 N at the end of a 2 s
+/// reconfiguration), `duration_sec` long (1.5 s or more; at 1 s the front foot's normal
+/// force falls to zero). docs/semiquad_gait.md has the numbers.
+SemiQuadWalkerPlantOptions MakeSemiQuadDynamicDoubleSupportOptions(double duration_sec = 2.0);
 
 /// The rear ("swing") foot of the SemiQuad model (links 1..5 from the stance foot) in closed
 /// form: its position p(q) (x, z) [m], the Jacobian J = dp/dq (2 x 5) and J'(q, v) v (2)
@@ -74,6 +94,11 @@ void CalcSemiQuadSwingFootKinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
                                      const Eigen::Ref<const Eigen::VectorXd>& v,
                                      Eigen::Vector2d* p, Eigen::Matrix<double, 2, 5>* J,
                                      Eigen::Vector2d* Jdot_v);
+
+/// The theta at which the phase-3 constraint (B.9) puts the rear foot on the ground, next to
+/// the printed phase-3 start 0.35 (where it is 2.8 mm up): 0.352748 [rad], by bisection on
+/// the foot height. The rear foot is then 0.07 mm behind where the phase-2 landing put it.
+double CalcSemiQuadPhase3GroundTheta();
 
 /// The forward dynamics of the SemiQuad in double support (rear foot held):
 ///     M v' + C v + G = B u + J^T lambda,   J v' = -J' v - 2 a J v - a^2 (p - p0),
@@ -115,9 +140,9 @@ void CalcSemiQuadDoubleSupportDynamics(const ManipulatorDynamics& dynamics,
 ///   discrete group 0 = the mode; group 1 = the double support's start time, start pose
 ///   and rear-foot anchor p0 (8 numbers); group 2 = the current mode's start time [s].
 /// - Dynamics: in the single-support modes M v' + C v + G = B tau (the model of
-///   models/semiquad_model.h, through MultibodyModel). In the dynamic double support (the
-///   default) the rear foot is held at the point where it landed
-///   (CalcSemiQuadDoubleSupportDynamics()). In the kinematic double support the motion is
+///   models/semiquad_model.h, through MultibodyModel). In the dynamic double support the
+///   rear foot is held at the point where it landed (CalcSemiQuadDoubleSupportDynamics()).
+///   In the kinematic double support (the default) the motion is
 ///   prescribed (the robot is a closed chain; its forces are not modelled): q1..q3 move from
 ///   the landing pose to the phase-3 start (0.35, 0.1, 2.4, from (B.7), (B.9)) along
 ///   s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, tau = time / double_support_duration_sec, and
@@ -129,8 +154,9 @@ void CalcSemiQuadDoubleSupportDynamics(const ManipulatorDynamics& dynamics,
 ///   - "phase1_to_phase2": theta' falls through 0 (Gamma^(1.2)); identity reset.
 ///   - "phase2_to_double_support": the swing-foot height falls through 0 (Gamma^(2.3));
 ///     reset q+ = F q- + (pi, 0, 0, 0, 0) (3.5), v+ = 0 (a plastic landing on both feet).
-///   - "double_support_to_phase3": the reconfiguration time has passed; the state is kept
-///     (dynamic) or reset to the phase-3 start at rest (kinematic).
+///   - "double_support_to_phase3": the reconfiguration time has passed, or (dynamic,
+///     SemiQuadRearContact::kUnilateral) the rear normal force falls through zero; the state
+///     is kept (dynamic) or reset to the phase-3 start at rest (kinematic).
 ///   - "phase3_to_phase4": theta' rises through 0 (Gamma^(3.4)); identity reset.
 ///   - "phase4_to_phase1": the swing-foot height falls through 0 (Gamma^(4.1)); reset
 ///     q+ = F q- + (-pi, 0, 0, 0, 0) (3.6), v+ = 0 or F v- (3.7) (SemiQuadLandingVelocity).
@@ -156,7 +182,11 @@ class SemiQuadWalkerPlant final : public LeafSystem {
   const OutputPort& rear_ground_reaction_output_port() const { return get_output_port(5); }
   const OutputPort& double_support_start_output_port() const { return get_output_port(6); }
   const SemiQuadWalkerPlantOptions& options() const { return options_; }
-  /// Phi_3(0.35): the phase-3 start of (B.7), (B.9) [rad].
+  /// Where phase 3 starts from rest: theta = 0.35 of (B.7) with the kinematic double
+  /// support; with the dynamic one CalcSemiQuadPhase3GroundTheta() (0.352748), the nearest
+  /// pose of the phase-3 constraint with the rear foot on the ground [rad].
+  double phase3_start_theta() const { return phase3_start_theta_; }
+  /// Phi_3(phase3_start_theta()): where the double support ends [rad].
   const Eigen::VectorXd& phase3_start() const { return phase3_start_; }
 
   /// The mode in `context` (the plant's, or a diagram's containing it).
@@ -177,7 +207,8 @@ class SemiQuadWalkerPlant final : public LeafSystem {
   MultibodyModel model_;
   ManipulatorDynamics dynamics_;
   SemiQuadWalkerPlantOptions options_;
-  Eigen::VectorXd phase3_start_;  // Phi_3(0.35)
+  double phase3_start_theta_;
+  Eigen::VectorXd phase3_start_;  // Phi_3(phase3_start_theta_)
   int vdot_cache_ = -1;  // (v', lambda): 7 numbers
 };
 
@@ -231,18 +262,21 @@ class SemiQuadNominalPhase {
 /// - reference
 /// @endsystem
 ///
-/// - The path of the independent coordinates (q1, q2, q3), each stage rest to rest along
-///   s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5: stage A (the first 60 % of the duration) from
-///   the landing pose to the phase-3 constraint (B.9) at theta = kApproachTheta, stage B
-///   along that constraint to its start (0.35, 0.1, 2.4) of (B.7); held after the end. q4,
-///   q5 follow from the closed chain (the rear foot stays where it landed). The rear foot
-///   lifts off (its normal force falls through zero, the plant's guard) during stage B, where
-///   the robot's mass centre passes over the stance foot: the phase-3 start itself cannot be
-///   held on two feet (at rest there the rear foot would have to pull, -11 N).
-/// - The law: the constrained dynamics give v' = a0 + A u (CalcSemiQuadDoubleSupportDynamics()
-///   is linear in u); the three equations (A u)_{1..3} = w - a0_{1..3} with
-///   w = q_ref'' + Kd (q_ref' - q') + Kp (q_ref - q) on q1..q3 leave one direction of the 4
-///   torques free, and u is the minimum-norm solution.
+/// - The path of the independent coordinates (q1, q2, q3): the straight line from the
+///   landing pose to the plant's phase3_start() (Phi_3 at 0.352748, the rear foot on the
+///   ground), rest to rest along
+///   s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, tau = time / double_support_duration_sec; held
+///   after the end. q4, q5 follow from the closed chain (the rear foot stays where it
+///   landed). With a unilateral rear contact the rear foot lifts off where the robot's mass
+///   centre passes over the front foot (90 % of the way): the phase-3 start itself cannot be
+///   reached on two feet (docs/semiquad_gait.md).
+/// - The law: the constrained dynamics give v' = a0 + A u and lambda = l0 + L u
+///   (CalcSemiQuadDoubleSupportDynamics() is affine in u). Three equations
+///   (A u)_{1..3} = w - a0_{1..3}, w = q_ref'' + Kd (q_ref' - q') + Kp (q_ref - q) on
+///   q1..q3, fix the motion; the fourth sets the squeeze between the feet, the one direction
+///   of the torques that does not move the robot: the rear foot's friction ratio
+///   lambda_x / lambda_z is made the total force's, so both feet need the same friction and
+///   the rear foot's tangential force vanishes with its normal force.
 /// - Ports: `state` (10), `mode` (1), `mode_time` (1) [s], `double_support_start` (5) from
 ///   SemiQuadWalkerPlant; `single_support_torque` (4) [N m]; `torque` (4) [N m];
 ///   `reference` (6): q_ref, q_ref' of q1..q3 in double support (NaN otherwise).
@@ -265,14 +299,10 @@ class SemiQuadDoubleSupportController final : public LeafSystem {
   void CalcPath(const Eigen::Ref<const Eigen::VectorXd>& q_start, double time_sec,
                 Eigen::Vector3d* q, Eigen::Vector3d* qdot, Eigen::Vector3d* qddot) const;
 
-  /// Stage A of the path ends on the phase-3 constraint at this theta [rad].
-  static constexpr double kApproachTheta = 0.45;
 
  private:
   ManipulatorDynamics dynamics_;
   double duration_sec_;
-  double approach_fraction_ = 0.6;  // T_A / T
-  Eigen::Vector3d approach_;
   double rate_per_sec_;
   Eigen::Vector3d target_;
   double kp_, kd_;

@@ -501,7 +501,13 @@ class SemiQuadWalkerModel final : public ModelBase {
                           " is not a whole number.");
     POINCARE_THROW_UNLESS(v.at("push") == 1.0, "push = ", v.at("push"), " is offered with "
                           "controller=transverse only; leave it at 1.");
-    walker_ = MakeSemiQuadWalker(law_, motors_);
+    diagrams::SemiQuadWalkerOptions o = diagrams::MakeSemiQuadWalkerOptions(law_, motors_);
+    const bool dynamic = v.at("double_support") != 0.0;
+    const double duration = v.at("ds_duration");
+    if (dynamic) o.plant = diagrams::MakeSemiQuadDynamicDoubleSupportOptions();
+    if (duration > 0.0) o.plant.double_support_duration_sec = duration;
+    AddSemiQuadNominalPhases(&o);
+    walker_ = std::make_unique<diagrams::SemiQuadWalker>(o);
   }
   const System& get_system() const final { return walker_->get_diagram(); }
   std::unique_ptr<Context> MakeContext() const final {
@@ -550,6 +556,11 @@ class SemiQuadWalkerModel final : public ModelBase {
              "step (and the controller restarts at each switch), so the step-to-step map is "
              "constant: its multipliers are the simulation's noise over the difference step "
              "(spectral radius " + FormatNumber(s.spectral_radius) + ")";
+    else
+      note = "the dynamic double support tracks a rest-to-rest path from wherever the robot "
+             "landed, so a landing's error reaches the next step only through the tracking "
+             "error at the phase-3 start (spectral radius " + FormatNumber(s.spectral_radius) +
+             ")";
     if (law_ == VirtualConstraintControlLaw::kPidOnTimeReference)
       note += std::string(note.empty() ? "" : "; ") +
               "the PID's step is only as smooth as its simulation (references and torques in "
@@ -571,8 +582,11 @@ class SemiQuadWalkerModel final : public ModelBase {
     out << "  " << w.message << "\n"
         << "  step length       " << w.step_length_m << " m, step time " << w.step_time_sec
         << " s, speed " << w.speed_m_per_s << " m/s\n"
-        << "  min normal force  " << w.min_normal_force_N << " N\n"
-        << "  max |I| by phase  ";
+        << "  min normal force  " << w.min_normal_force_N << " N (front foot)";
+    if (std::isfinite(w.min_rear_normal_force_N))
+      out << ", rear foot in double support " << w.min_rear_normal_force_N << " N"
+          << (w.min_rear_normal_force_N < 0.0 ? " (a pull: the contact holds the foot)" : "");
+    out << "\n  max |I| by phase  ";
     for (int k = 0; k < 4; ++k) out << (k ? ", " : "") << w.max_abs_integral[k];
     out << " [rad^2/s^2]\n"
         << "  deviation at the phase-4 to phase-1 switch (theta, theta') [rad, rad/s]; growth "
@@ -635,6 +649,10 @@ class SemiQuadTransverseModel final : public ModelBase {
     POINCARE_THROW_UNLESS(v.at("motors") == 0.0, "controller=transverse: motors=on is not "
                           "offered (the transverse study's model has the rotors in its link "
                           "inertias, as the walker's motors=off); use motors=off.");
+    POINCARE_THROW_UNLESS(v.at("double_support") == 0.0 && v.at("ds_duration") == 0.0,
+                          "controller=transverse: its orbit has its own double support (a fixed "
+                          "displacement, docs/transverse_linearization.md); leave double_support "
+                          "and ds_duration unset.");
     POINCARE_THROW_UNLESS(v.at("tolerance") == 0.0, "controller=transverse: tolerance is "
                           "fixed by the study (1e-10); leave it at 0.");
     study_ = MakeSemiQuadTransverseStudy();
@@ -714,7 +732,15 @@ void RegisterSemiQuadWalker(DiagramRegistry* registry) {
                       {.name = "push", .default_value = 1.0,
                        .description = "simulate, controller=transverse: every velocity scaled "
                                       "by this in the middle of the first phase 4 (1: none)",
-                       .min = -10.0, .max = 10.0, .sweepable = false}},
+                       .min = -10.0, .max = 10.0, .sweepable = false},
+                      {.name = "double_support", .default_value = 0.0,
+                       .description = "the reconfiguration on two feet: a prescribed path, or "
+                                      "dynamics (rear foot held, 3 dof, 4 torques)",
+                       .sweepable = false, .choices = {"kinematic", "dynamic"}},
+                      {.name = "ds_duration", .default_value = 0.0,
+                       .description = "double support's duration [s]; 0: kinematic 0.5, "
+                                      "dynamic 2",
+                       .min = 0.0, .max = 10.0, .sweepable = false}},
        .make = [](const ParameterValues& v) -> std::unique_ptr<CliModel> {
          if (static_cast<int>(v.at("controller")) == kSemiQuadTransverseChoice)
            return std::make_unique<SemiQuadTransverseModel>(v);

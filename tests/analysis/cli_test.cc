@@ -173,6 +173,26 @@ TEST(CliTest, SemiQuadWalkUnderComputedTorqueWithMotorsLandsOnTheNominal) {
   EXPECT_THAT(r.out, HasSubstr("step time 3.079"));
 }
 
+TEST(CliTest, SemiQuadWalkWithTheDynamicDoubleSupportReportsTheRearFootsPull) {
+  const CliRun r = Cli({"simulate", "semiquad-walker", "--set", "steps=2", "--set",
+                        "controller=computed-torque", "--set", "double_support=dynamic"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("double_support = dynamic"));
+  EXPECT_THAT(r.out, HasSubstr("walked 2 steps"));
+  // 2.58 s single support + the 2 s dynamic double support (docs/semiquad_gait.md); the
+  // held rear foot pulls 11.81 N at the end of it.
+  EXPECT_THAT(r.out, HasSubstr("step time 4.579"));
+  EXPECT_THAT(r.out, HasSubstr("rear foot in double support -11.8"));
+  EXPECT_THAT(r.out, HasSubstr("a pull"));
+}
+
+TEST(CliTest, SemiQuadTransverseRefusesADoubleSupportOfTheWalker) {
+  const CliRun r = Cli({"simulate", "semiquad-walker", "--set", "controller=transverse", "--set",
+                        "double_support=dynamic"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("leave double_support and ds_duration unset"));
+}
+
 TEST(CliTest, SemiQuadWalkWritesItsCsvWithTheNominalAndPlotsIt) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path();
   const std::string csv = (dir / "cli_test_semiquad.csv").string();

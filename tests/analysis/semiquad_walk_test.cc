@@ -17,6 +17,7 @@ namespace poincare {
 namespace {
 
 using diagrams::MakeSemiQuadWalkerOptions;
+using diagrams::SemiQuadWalkerOptions;
 using diagrams::SemiQuadMotorTorqueLimit;
 using diagrams::SemiQuadWalker;
 
@@ -115,6 +116,65 @@ TEST(SemiQuadWalkTest, StepToStepCycleOfComputedTorqueHasZeroMultipliers) {
   // integration noise divided by the difference step.
   EXPECT_LT(s.spectral_radius, 1e-2);
   EXPECT_NEAR(s.period_sec, 3.0798, 1e-3);  // 2.58 s single support + 0.5 s double support
+}
+
+// The double support as dynamics (rear foot held, 3 dof, 4 torques) for 2 s, under
+// computed torque; docs/semiquad_gait.md ("The double support as dynamics").
+SemiQuadWalkOptions DynamicDoubleSupportWalk() {
+  SemiQuadWalkOptions o;
+  o.walker = MakeSemiQuadWalkerOptions(VirtualConstraintControlLaw::kComputedTorque);
+  o.walker.plant = diagrams::MakeSemiQuadDynamicDoubleSupportOptions();
+  o.steps = 20;
+  o.simulator.integrator.relative_tolerance = 1e-6;
+  o.simulator.integrator.absolute_tolerance = 1e-6;
+  return o;
+}
+
+TEST(SemiQuadWalkTest, DynamicDoubleSupportWalksTwentyStepsUnderComputedTorque) {
+  const SemiQuadWalkReport r = SimulateSemiQuadWalk(DynamicDoubleSupportWalk());
+  EXPECT_FALSE(r.fell) << r.message;
+  EXPECT_EQ(r.steps_completed, 20) << r.message;
+  EXPECT_EQ(r.double_support, "dynamic");
+  // Measured 20.05 N on the front foot (in the double support, as the mass centre passes
+  // over it), 89.9 N in phase 4.
+  EXPECT_GT(r.min_normal_force_N, 15.0);
+  // The rear foot pulls at the end: at rest at the phase-3 start its static load is
+  // -7.5 N (the mass centre ahead of the front foot), and the braking of the
+  // rest-to-rest path adds to it (measured -11.81 N).
+  EXPECT_LT(r.min_rear_normal_force_N, -7.4);
+  EXPECT_GT(r.min_rear_normal_force_N, -15.0);
+  // 2.58 s of single support and the 2 s double support (measured 4.57907 s).
+  EXPECT_NEAR(r.step_time_sec, 4.5791, 1e-3);
+  EXPECT_LT(r.deviation_growth, 1.01);
+}
+
+TEST(SemiQuadWalkTest, DynamicDoubleSupportWithAUnilateralRearFootLiftsOffBeforeThePhase3Start) {
+  // The rear foot may only push: it unloads where the mass centre passes over the front
+  // foot, 90 % of the way, and the robot enters phase 3 short of its start and falls.
+  SemiQuadWalkOptions o = DynamicDoubleSupportWalk();
+  o.walker.plant.rear_contact = diagrams::SemiQuadRearContact::kUnilateral;
+  o.steps = 2;
+  const SemiQuadWalkReport r = SimulateSemiQuadWalk(o);
+  EXPECT_TRUE(r.fell);
+  EXPECT_EQ(r.steps_completed, 1) << r.message;
+  EXPECT_GE(r.min_rear_normal_force_N, -1e-6);
+}
+
+TEST(SemiQuadWalkTest, StepToStepCycleWithTheDynamicDoubleSupportHasVanishingMultipliers) {
+  SemiQuadWalkerOptions options =
+      MakeSemiQuadWalkerOptions(VirtualConstraintControlLaw::kComputedTorque);
+  options.plant = diagrams::MakeSemiQuadDynamicDoubleSupportOptions();
+  AddSemiQuadNominalPhases(&options);
+  const SemiQuadWalker walker(options);
+  const auto context = MakeSemiQuadWalkStartContext(walker);
+  LimitCycleFinderOptions o = MakeSemiQuadStepToStepFinderOptions(walker);
+  o.max_iterations = 5;
+  const LimitCycleSummary s = FindLimitCycle(walker.get_diagram(), *context, o);
+  ASSERT_TRUE(s.converged) << s.message;
+  // No reset now: a landing error is tracked out by the double support's PD (a double pole
+  // at -20 1/s over 2 s, e^-40), so the map is contracting far below 1 (measured 4.9e-10).
+  EXPECT_LT(s.spectral_radius, 1e-6);
+  EXPECT_NEAR(s.period_sec, 4.5791, 1e-3);
 }
 
 TEST(SemiQuadWalkTest, PidAgainstReferencesInTimeNeedsTheNominalPhases) {

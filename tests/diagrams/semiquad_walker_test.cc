@@ -145,5 +145,61 @@ TEST(SemiQuadWalkerTest, DoubleSupportPathKeepsTheRearFootOnItsLine) {
   }
 }
 
+
+// The relabelled phase-2 landing pose (0.5711, 1.3705, 1.3, 2.2, 0.4).
+Eigen::VectorXd NominalLandingPose() {
+  models::SemiQuadVector q_minus, q_plus;
+  Eigen::VectorXd q2;
+  MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(2)).CalcConfiguration(2.7, &q2, nullptr, nullptr);
+  for (int i = 0; i < 5; ++i) q_minus[i] = q2[i];
+  models::CalcSemiQuadRelabelling(q_minus, models::SemiQuadImpact::kPhase2To3, &q_plus);
+  return q_plus;
+}
+
+TEST(SemiQuadWalkerTest, Phase3GroundThetaPutsTheRearFootOnTheGroundWhereItLanded) {
+  const double theta = CalcSemiQuadPhase3GroundTheta();
+  EXPECT_NEAR(theta, 0.352748, 1e-6);  // the printed start 0.35 has the foot 2.76 mm up
+  Eigen::VectorXd q;
+  MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(3)).CalcConfiguration(theta, &q, nullptr, nullptr);
+  Eigen::Vector2d foot, landed;
+  CalcSemiQuadSwingFootKinematics(q, Eigen::VectorXd::Zero(5), &foot, nullptr, nullptr);
+  CalcSemiQuadSwingFootKinematics(NominalLandingPose(), Eigen::VectorXd::Zero(5), &landed, nullptr,
+                                  nullptr);
+  EXPECT_NEAR(foot.y(), 0.0, 1e-12);
+  EXPECT_NEAR(foot.x(), landed.x(), 1e-4);  // [m]; measured 0.07 mm apart
+  const SemiQuadWalkerPlant dynamic(SemiQuadWalkerOptions{}.model,
+                                    MakeSemiQuadDynamicDoubleSupportOptions());
+  EXPECT_DOUBLE_EQ(dynamic.phase3_start_theta(), theta);
+  const SemiQuadWalkerPlant kinematic(SemiQuadWalkerOptions{}.model);
+  EXPECT_DOUBLE_EQ(kinematic.phase3_start_theta(), 0.35);
+}
+
+TEST(SemiQuadWalkerTest, DynamicDoubleSupportGivesBothFeetTheSameFrictionRatio) {
+  SemiQuadWalkerOptions options;
+  options.plant = MakeSemiQuadDynamicDoubleSupportOptions();
+  const SemiQuadWalker walker(options);
+  auto context = walker.get_diagram().CreateDefaultContext();
+  walker.get_plant().SetState(context.get(), SemiQuadWalkerMode::kDoubleSupport,
+                              NominalLandingPose(), Eigen::VectorXd::Zero(5));
+  Simulator simulator(walker.get_diagram(), std::move(context), TightOptions());
+  for (double t : {0.3, 1.0, 1.7}) {  // of the 2 s reconfiguration
+    ASSERT_TRUE(simulator.AdvanceTo(t).succeeded());
+    const Context& c =
+        walker.get_diagram().GetSubsystemContext(walker.get_plant(), simulator.get_context());
+    ASSERT_EQ(walker.get_plant().GetMode(c), SemiQuadWalkerMode::kDoubleSupport);
+    const Eigen::VectorXd front = walker.get_plant().ground_reaction_output_port().Eval(c);
+    const Eigen::VectorXd rear = walker.get_plant().rear_ground_reaction_output_port().Eval(c);
+    // The squeeze makes the rear ratio the total's, so the front's is the same too.
+    EXPECT_NEAR(rear[0] / rear[1], front[0] / front[1], 1e-9) << t;
+    EXPECT_NEAR(front[1] + rear[1], 135.85, 5.0) << t;  // the weight, give or take m a_z
+  }
+  // The path ends at the phase-3 start on the ground (Phi_3 at 0.352748), at rest.
+  ASSERT_TRUE(simulator.AdvanceTo(2.0 - 1e-9).succeeded());
+  const Eigen::VectorXd x = walker.get_plant().state_output_port().Eval(
+      walker.get_diagram().GetSubsystemContext(walker.get_plant(), simulator.get_context()));
+  EXPECT_LT((x.head(5) - walker.get_plant().phase3_start()).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT(x.tail(5).cwiseAbs().maxCoeff(), 1e-3);
+}
+
 }  // namespace
 }  // namespace poincare::diagrams

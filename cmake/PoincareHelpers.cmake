@@ -57,6 +57,8 @@ function(poincare_add_tests)
     add_executable(${target} "${src}")
     target_compile_options(${target} PRIVATE ${POINCARE_WARNING_FLAGS})
     target_link_libraries(${target} PRIVATE ${ARG_DEPS} GTest::gmock GTest::gtest_main)
+    # Test models shared across the layers' suites (tests/common/).
+    target_include_directories(${target} PRIVATE "${PROJECT_SOURCE_DIR}/tests")
     target_compile_definitions(${target} PRIVATE
       POINCARE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST

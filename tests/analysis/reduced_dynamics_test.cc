@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "poincare/analysis/multibody_manipulator.h"
+#include "common/acrobot.h"
 #include "poincare/testing/matchers.h"
 
 namespace poincare {
@@ -22,79 +23,7 @@ namespace {
 using poincare::testing::IsNear;
 using poincare::testing::ThrowsWithMessage;
 
-// An acrobot in the vertical x-z plane, gravity -z: link 1 pinned at the origin, q1 its
-// absolute angle from the x axis (positive turning x towards z), q2 the angle of link 2
-// relative to link 1; only the elbow is actuated, B = [0; 1]. Parameters chosen for the
-// test (not from a seed); lc = distance of the mass centre from the link's proximal joint.
-struct Acrobot {
-  double m1 = 1.0, m2 = 1.5;     // [kg]
-  double l1 = 1.0, l2 = 1.4;     // [m]
-  double lc1 = 0.5, lc2 = 0.7;   // [m]
-  double I1 = 0.08, I2 = 0.25;   // [kg m^2] about the mass centres
-  double g = 9.81;               // [m/s^2]
-
-  // Spong, Hutchinson and Vidyasagar, Robot Modeling and Control, section 7.4 (the planar
-  // elbow manipulator), with the angles measured from the horizontal.
-  Eigen::Matrix2d M(const Eigen::Vector2d& q) const {
-    const double c2 = std::cos(q[1]);
-    Eigen::Matrix2d m;
-    m(0, 0) = I1 + I2 + m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2 * l1 * lc2 * c2);
-    m(0, 1) = m(1, 0) = I2 + m2 * (lc2 * lc2 + l1 * lc2 * c2);
-    m(1, 1) = I2 + m2 * lc2 * lc2;
-    return m;
-  }
-  Eigen::Vector2d Cv(const Eigen::Vector2d& q, const Eigen::Vector2d& v) const {
-    const double h = m2 * l1 * lc2 * std::sin(q[1]);
-    return Eigen::Vector2d(-h * (2 * v[0] * v[1] + v[1] * v[1]), h * v[0] * v[0]);
-  }
-  Eigen::Vector2d G(const Eigen::Vector2d& q) const {
-    const double c1 = std::cos(q[0]), c12 = std::cos(q[0] + q[1]);
-    return Eigen::Vector2d((m1 * lc1 + m2 * l1) * g * c1 + m2 * lc2 * g * c12,
-                           m2 * lc2 * g * c12);
-  }
-
-  ManipulatorDynamics MakeDynamics() const {
-    ManipulatorDynamics d;
-    d.num_positions = 2;
-    d.actuation_matrix = Eigen::Vector2d(0.0, 1.0);
-    d.calc_mass_matrix = [this](const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::MatrixXd* m) {
-      *m = M(q);
-    };
-    d.calc_bias_term = [this](const Eigen::Ref<const Eigen::VectorXd>& q,
-                              const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::VectorXd* cv) {
-      *cv = Cv(q, v);
-    };
-    d.calc_gravity_term = [this](const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::VectorXd* gq) {
-      *gq = G(q);
-    };
-    return d;
-  }
-
-  MultibodyDescription MakeDescription() const {
-    MultibodyDescription d;
-    d.name = "acrobot";
-    d.planar = true;
-    d.gravity_W = Eigen::Vector3d(0.0, 0.0, -g);
-    const double m[2] = {m1, m2}, lc[2] = {lc1, lc2}, I[2] = {I1, I2};
-    for (int i = 0; i < 2; ++i) {
-      LinkDescription link;
-      link.name = i == 0 ? "link1" : "link2";
-      link.mass_kg = m[i];
-      link.p_LoLcm_L = Eigen::Vector3d(lc[i], 0.0, 0.0);
-      link.I_Lcm_L = Eigen::Matrix3d::Identity() * I[i];
-      d.links.push_back(link);
-      JointDescription joint;
-      joint.name = i == 0 ? "shoulder" : "elbow";
-      joint.type = JointType::kContinuous;
-      joint.parent_link = i == 0 ? std::string(kWorldLinkName) : "link1";
-      joint.child_link = link.name;
-      joint.origin_xyz_m = Eigen::Vector3d(i == 0 ? 0.0 : l1, 0.0, 0.0);
-      joint.axis = Eigen::Vector3d(0.0, -1.0, 0.0);  // positive turns x towards z
-      d.joints.push_back(joint);
-    }
-    return d;
-  }
-};
+using test::Acrobot;  // tests/common/acrobot.h
 
 // A cubic Bezier q2 = phi(q1) on [-pi/2 - 1, -pi/2 + 1] (chosen for the test: |phi'| <= 0.6,
 // so alpha stays positive).

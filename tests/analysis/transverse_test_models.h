@@ -26,6 +26,7 @@
 
 #include <Eigen/Dense>
 
+#include "common/acrobot.h"
 #include "poincare/analysis/reduced_dynamics.h"
 #include "poincare/analysis/transverse_linearization.h"
 #include "poincare/framework/diagram.h"
@@ -66,74 +67,7 @@ inline TransverseLinearization MakeCartPoleLinearization(bool closed_form = true
       options);
 }
 
-// An acrobot in the vertical x-z plane, gravity -z: q1 the absolute angle of link 1 from
-// the x axis, q2 the elbow angle; M, C, G of Spong, Hutchinson and Vidyasagar, Robot
-// Modeling and Control, section 7.4 (as in tests/analysis/reduced_dynamics_test.cc).
-// Parameters chosen for the test.
-struct Acrobot {
-  double m1 = 1.0, m2 = 1.5;    // [kg]
-  double l1 = 1.0;              // [m]
-  double lc1 = 0.5, lc2 = 0.7;  // [m]
-  double I1 = 0.08, I2 = 0.25;  // [kg m^2]
-  double g = 9.81;              // [m/s^2]
-
-  Eigen::Matrix2d M(const Eigen::VectorXd& q) const {
-    const double c2 = std::cos(q[1]);
-    Eigen::Matrix2d m;
-    m(0, 0) = I1 + I2 + m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2 * l1 * lc2 * c2);
-    m(0, 1) = m(1, 0) = I2 + m2 * (lc2 * lc2 + l1 * lc2 * c2);
-    m(1, 1) = I2 + m2 * lc2 * lc2;
-    return m;
-  }
-  Eigen::Vector2d Cv(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
-    const double h = m2 * l1 * lc2 * std::sin(q[1]);
-    return Eigen::Vector2d(-h * (2 * v[0] * v[1] + v[1] * v[1]), h * v[0] * v[0]);
-  }
-  Eigen::Vector2d G(const Eigen::VectorXd& q) const {
-    const double c1 = std::cos(q[0]), c12 = std::cos(q[0] + q[1]);
-    return Eigen::Vector2d((m1 * lc1 + m2 * l1) * g * c1 + m2 * lc2 * g * c12, m2 * lc2 * g * c12);
-  }
-  ManipulatorDynamics MakeDynamics() const {
-    ManipulatorDynamics d;
-    d.num_positions = 2;
-    d.actuation_matrix = Eigen::Vector2d(0.0, 1.0);
-    const Acrobot a = *this;
-    d.calc_mass_matrix = [a](const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::MatrixXd* m) {
-      *m = a.M(q);
-    };
-    d.calc_bias_term = [a](const Eigen::Ref<const Eigen::VectorXd>& q,
-                           const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::VectorXd* cv) {
-      *cv = a.Cv(q, v);
-    };
-    d.calc_gravity_term = [a](const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::VectorXd* gq) {
-      *gq = a.G(q);
-    };
-    return d;
-  }
-};
-
-// The acrobot as a plant: state (q1, q2, v1, v2), input `torque` (elbow), output `state`.
-class AcrobotPlant final : public LeafSystem {
- public:
-  explicit AcrobotPlant(const Acrobot& a) : a_(a) {
-    DeclareContinuousState(Eigen::Vector4d::Zero(), {"q1", "q2", "v1", "v2"});
-    DeclareVectorInputPort("torque", 1);
-    DeclareVectorOutputPort(
-        "state", 4,
-        [](const LeafContext& context, Eigen::VectorXd* x) { *x = context.get_continuous_state(); },
-        Prerequisites::Of({Source::kContinuousState}));
-  }
-
- private:
-  void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const final {
-    const Eigen::VectorXd& x = context.get_continuous_state();
-    const Eigen::VectorXd q = x.head(2), v = x.tail(2);
-    const double u = get_input_port(0).Eval(context)[0];
-    xdot->head(2) = v;
-    xdot->tail(2) = a_.M(q).ldlt().solve(Eigen::Vector2d(0.0, u) - a_.Cv(q, v) - a_.G(q));
-  }
-  Acrobot a_;
-};
+// Acrobot and AcrobotPlant: tests/common/acrobot.h.
 
 inline constexpr double kAcrobotThetaDown = -std::numbers::pi / 2;  // hanging [rad]
 

@@ -17,6 +17,7 @@
 #include "poincare/framework/diagram_builder.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/simulator.h"
+#include "common/acrobot.h"
 #include "poincare/testing/matchers.h"
 
 namespace poincare {
@@ -25,70 +26,8 @@ namespace {
 using poincare::testing::IsNear;
 using poincare::testing::ThrowsWithMessage;
 
-// The acrobot of tests/analysis/reduced_dynamics_test.cc (Spong, Hutchinson and
-// Vidyasagar, Robot Modeling and Control, section 7.4, angles from the horizontal,
-// gravity -z); parameters chosen for the test.
-struct Acrobot {
-  double m1 = 1.0, m2 = 1.5, l1 = 1.0, lc1 = 0.5, lc2 = 0.7, I1 = 0.08, I2 = 0.25, g = 9.81;
-
-  Eigen::Matrix2d M(const Eigen::VectorXd& q) const {
-    const double c2 = std::cos(q[1]);
-    Eigen::Matrix2d m;
-    m(0, 0) = I1 + I2 + m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2 * l1 * lc2 * c2);
-    m(0, 1) = m(1, 0) = I2 + m2 * (lc2 * lc2 + l1 * lc2 * c2);
-    m(1, 1) = I2 + m2 * lc2 * lc2;
-    return m;
-  }
-  Eigen::Vector2d Cv(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
-    const double h = m2 * l1 * lc2 * std::sin(q[1]);
-    return Eigen::Vector2d(-h * (2 * v[0] * v[1] + v[1] * v[1]), h * v[0] * v[0]);
-  }
-  Eigen::Vector2d G(const Eigen::VectorXd& q) const {
-    const double c1 = std::cos(q[0]), c12 = std::cos(q[0] + q[1]);
-    return Eigen::Vector2d((m1 * lc1 + m2 * l1) * g * c1 + m2 * lc2 * g * c12, m2 * lc2 * g * c12);
-  }
-  ManipulatorDynamics MakeDynamics(const Eigen::Vector2d& B = Eigen::Vector2d(0, 1)) const {
-    ManipulatorDynamics d;
-    d.num_positions = 2;
-    d.actuation_matrix = B;
-    d.calc_mass_matrix = [this](const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::MatrixXd* m) {
-      *m = M(q);
-    };
-    d.calc_bias_term = [this](const Eigen::Ref<const Eigen::VectorXd>& q,
-                              const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::VectorXd* cv) {
-      *cv = Cv(q, v);
-    };
-    d.calc_gravity_term = [this](const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::VectorXd* gq) {
-      *gq = G(q);
-    };
-    return d;
-  }
-};
-
-// The acrobot as a plant: state (q1, q2, v1, v2), input `torque` (elbow), output `state`.
-class AcrobotPlant final : public LeafSystem {
- public:
-  explicit AcrobotPlant(const Acrobot& a) : a_(a) {
-    DeclareContinuousState(Eigen::Vector4d::Zero(), {"q1", "q2", "v1", "v2"});
-    DeclareVectorInputPort("torque", 1);
-    DeclareVectorOutputPort(
-        "state", 4,
-        [](const LeafContext& context, Eigen::VectorXd* x) { *x = context.get_continuous_state(); },
-        Prerequisites::Of({Source::kContinuousState}));
-  }
-
- private:
-  void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const final {
-    const Eigen::VectorXd& x = context.get_continuous_state();
-    const Eigen::VectorXd q = x.head(2), v = x.tail(2);
-    const double u = get_input_port(0).Eval(context)[0];
-    const Eigen::Vector2d vdot =
-        a_.M(q).ldlt().solve(Eigen::Vector2d(0.0, u) - a_.Cv(q, v) - a_.G(q));
-    xdot->head(2) = v;
-    xdot->tail(2) = vdot;
-  }
-  Acrobot a_;
-};
+using test::Acrobot;  // tests/common/acrobot.h
+using test::AcrobotPlant;
 
 VirtualConstraint MakeCubicConstraint() {
   const double a = -std::numbers::pi / 2 - 1.0, b = -std::numbers::pi / 2 + 1.0;

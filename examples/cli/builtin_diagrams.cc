@@ -137,25 +137,35 @@ class SingleHopperModel final : public ModelBase {
   std::unique_ptr<Diagram> diagram_;
 };
 
+// The hopper's own parameters, shared by the hopper entries: omega, beta and the desired
+// bottom kb (default `kb`, described as `kb_description`).
+std::vector<ParameterSpec> HopperParameters(double kb, const char* kb_description) {
+  return {{.name = "omega", .default_value = 6.0,
+           .description = "compression spring frequency [rad/s]", .min = 0.0, .min_open = true},
+          {.name = "beta", .default_value = 0.1, .description = "damping [-]", .min = 0.0},
+          {.name = "kb", .default_value = kb, .description = kb_description, .max = 0.0,
+           .max_open = true}};
+}
+
+// `base` followed by `more`.
+std::vector<ParameterSpec> Concat(std::vector<ParameterSpec> base,
+                                  const std::vector<ParameterSpec>& more) {
+  base.insert(base.end(), more.begin(), more.end());
+  return base;
+}
+
 void RegisterSingleHopper(DiagramRegistry* registry) {
   registry->Register(
       {.name = "single-hopper",
        .description = "one vertical hopper, eq. (11), with the thrust law and a constant "
                       "set-point (Klavins-Koditschek 3.1, Figure 3)",
-       .parameters = {{.name = "omega", .default_value = 6.0,
-                       .description = "compression spring frequency [rad/s]", .min = 0.0,
-                       .min_open = true},
-                      {.name = "beta", .default_value = 0.1, .description = "damping [-]",
-                       .min = 0.0},
-                      {.name = "kb", .default_value = -1.5,
-                       .description = "set-point: desired bottom [m]", .max = 0.0,
-                       .max_open = true},
+       .parameters = Concat(HopperParameters(-1.5, "set-point: desired bottom [m]"), {
                       {.name = "height", .default_value = 1.0,
                        .description = "initial height, at rest [m]", .min = 0.0,
                        .min_open = true, .sweepable = false},
                       {.name = "duration", .default_value = 20.0,
                        .description = "simulate: length of the run [s]", .min = 0.0,
-                       .min_open = true, .sweepable = false}},
+                       .min_open = true, .sweepable = false}}),
        .make = [](const ParameterValues& v) { return std::make_unique<SingleHopperModel>(v); }});
 }
 
@@ -225,18 +235,12 @@ void RegisterCoupledHoppers(DiagramRegistry* registry) {
       {.name = "coupled-hoppers",
        .description = "two hoppers phase-locked by the reference field (16) "
                       "(Klavins-Koditschek 3.3, Figure 2)",
-       .parameters = {{.name = "omega", .default_value = 6.0,
-                       .description = "compression spring frequency [rad/s]", .min = 0.0,
-                       .min_open = true},
-                      {.name = "beta", .default_value = 0.1, .description = "damping [-]",
-                       .min = 0.0},
-                      {.name = "kb", .default_value = -2.0,
-                       .description = "desired bottom k_b [m]", .max = 0.0, .max_open = true},
+       .parameters = Concat(HopperParameters(-2.0, "desired bottom k_b [m]"), {
                       {.name = "ks", .default_value = 0.1,
                        .description = "synchronization gain k_s [m]; kb + |ks| < 1"},
                       {.name = "duration", .default_value = 30.0,
                        .description = "simulate: length of the run [s]", .min = 0.0,
-                       .min_open = true, .sweepable = false}},
+                       .min_open = true, .sweepable = false}}),
        .make = [](const ParameterValues& v) { return std::make_unique<CoupledHoppersModel>(v); }});
 }
 
@@ -369,13 +373,7 @@ void RegisterHopperMap(DiagramRegistry* registry) {
       {.name = "hopper-map",
        .description = "the coupled hoppers' return map (17) (or, with exact=1, the exact 5-D "
                       "section map) as a discrete-time system; one step per second",
-       .parameters = {{.name = "omega", .default_value = 6.0,
-                       .description = "compression spring frequency [rad/s]", .min = 0.0,
-                       .min_open = true},
-                      {.name = "beta", .default_value = 0.1, .description = "damping [-]",
-                       .min = 0.0},
-                      {.name = "kb", .default_value = -2.0,
-                       .description = "desired bottom k_b [m]", .max = 0.0, .max_open = true},
+       .parameters = Concat(HopperParameters(-2.0, "desired bottom k_b [m]"), {
                       {.name = "ks", .default_value = 0.1,
                        .description = "synchronization gain k_s [m]"},
                       {.name = "exact", .default_value = 0.0,
@@ -383,7 +381,7 @@ void RegisterHopperMap(DiagramRegistry* registry) {
                        .max = 1.0, .sweepable = false},
                       {.name = "duration", .default_value = 30.0,
                        .description = "simulate: number of iterations [s, one per second]",
-                       .min = 0.0, .min_open = true, .sweepable = false}},
+                       .min = 0.0, .min_open = true, .sweepable = false}}),
        .make = [](const ParameterValues& v) { return std::make_unique<HopperMapModel>(v); }});
 }
 

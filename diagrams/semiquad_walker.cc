@@ -618,7 +618,8 @@ SemiQuadDoubleSupportController::SemiQuadDoubleSupportController(const SemiQuadW
                                           rate_per_sec_, &vdot, nullptr);
         Eigen::Vector2d f_total;
         dynamics_.calc_ground_reaction(x.head(5), x.tail(5), vdot, &f_total);
-        const double r = f_total.x() / f_total.y();
+        // (With no vertical load there is no friction to share: leave the rear foot none.)
+        const double r = std::abs(f_total.y()) > 1e-9 ? f_total.x() / f_total.y() : 0.0;
         K.row(3) = L.row(0) - r * L.row(1);
         Eigen::Vector4d rhs;
         rhs << w - a0.head(3), r * l0.y() - l0.x();

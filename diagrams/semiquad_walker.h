@@ -267,9 +267,9 @@ class SemiQuadNominalPhase {
 ///   ground), rest to rest along
 ///   s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, tau = time / double_support_duration_sec; held
 ///   after the end. q4, q5 follow from the closed chain (the rear foot stays where it
-///   landed). With a unilateral rear contact the rear foot lifts off where the robot's mass
-///   centre passes over the front foot (90 % of the way): the phase-3 start itself cannot be
-///   reached on two feet (docs/semiquad_gait.md).
+///   landed). With a unilateral rear contact the rear foot lifts off before the end (83 % of
+///   the way for 2 s), near where the mass centre passes over the front foot: the phase-3
+///   start itself cannot be reached on two feet (docs/semiquad_gait.md).
 /// - The law: the constrained dynamics give v' = a0 + A u and lambda = l0 + L u
 ///   (CalcSemiQuadDoubleSupportDynamics() is affine in u). Three equations
 ///   (A u)_{1..3} = w - a0_{1..3}, w = q_ref'' + Kd (q_ref' - q') + Kp (q_ref - q) on

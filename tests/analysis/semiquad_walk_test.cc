@@ -149,8 +149,8 @@ TEST(SemiQuadWalkTest, DynamicDoubleSupportWalksTwentyStepsUnderComputedTorque) 
 }
 
 TEST(SemiQuadWalkTest, DynamicDoubleSupportWithAUnilateralRearFootLiftsOffBeforeThePhase3Start) {
-  // The rear foot may only push: it unloads where the mass centre passes over the front
-  // foot, 90 % of the way, and the robot enters phase 3 short of its start and falls.
+  // The rear foot may only push: it unloads 83 % of the way (measured: q1 = 0.3905 after
+  // 1.385 s of 2 s), and the robot enters phase 3 short of its start and falls.
   SemiQuadWalkOptions o = DynamicDoubleSupportWalk();
   o.walker.plant.rear_contact = diagrams::SemiQuadRearContact::kUnilateral;
   o.steps = 2;

@@ -113,12 +113,11 @@ void CalcSemiQuadSwingFootKinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
   }
 }
 
-void CalcSemiQuadDoubleSupportDynamics(const ManipulatorDynamics& dynamics,
-                                       const Eigen::Ref<const Eigen::VectorXd>& q,
-                                       const Eigen::Ref<const Eigen::VectorXd>& v,
-                                       const Eigen::Ref<const Eigen::VectorXd>& u,
-                                       const Eigen::Vector2d& anchor, double rate_per_sec,
-                                       Eigen::VectorXd* vdot, Eigen::Vector2d* lambda) {
+void CalcSemiQuadDoubleSupportAffineMap(const ManipulatorDynamics& dynamics,
+                                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                                        const Eigen::Ref<const Eigen::VectorXd>& v,
+                                        const Eigen::Vector2d& anchor, double rate_per_sec,
+                                        SemiQuadDoubleSupportAffineMap* map) {
   Eigen::MatrixXd M;
   Eigen::VectorXd Cv, G;
   dynamics.calc_mass_matrix(q, &M);
@@ -132,12 +131,28 @@ void CalcSemiQuadDoubleSupportDynamics(const ManipulatorDynamics& dynamics,
   K.topLeftCorner(5, 5) = M;
   K.topRightCorner(5, 2) = -J.transpose();
   K.bottomLeftCorner(2, 5) = J;
-  Eigen::Matrix<double, 7, 1> rhs;
-  rhs.head(5) = dynamics.actuation_matrix * u - Cv - G;
-  rhs.tail(2) = -Jdv - 2.0 * a * (J * v) - a * a * (p - anchor);
-  const Eigen::Matrix<double, 7, 1> x = K.partialPivLu().solve(rhs);
-  *vdot = x.head(5);
-  if (lambda != nullptr) *lambda = x.tail(2);
+  // Column 0: the drift (u = 0); columns 1..4: the response to each torque.
+  Eigen::Matrix<double, 7, 5> rhs = Eigen::Matrix<double, 7, 5>::Zero();
+  rhs.block<5, 1>(0, 0) = -Cv - G;
+  rhs.block<2, 1>(5, 0) = -Jdv - 2.0 * a * (J * v) - a * a * (p - anchor);
+  rhs.block<5, 4>(0, 1) = dynamics.actuation_matrix;
+  const Eigen::Matrix<double, 7, 5> x = K.partialPivLu().solve(rhs);
+  map->vdot0 = x.block<5, 1>(0, 0);
+  map->vdot_per_u = x.block<5, 4>(0, 1);
+  map->lambda0 = x.block<2, 1>(5, 0);
+  map->lambda_per_u = x.block<2, 4>(5, 1);
+}
+
+void CalcSemiQuadDoubleSupportDynamics(const ManipulatorDynamics& dynamics,
+                                       const Eigen::Ref<const Eigen::VectorXd>& q,
+                                       const Eigen::Ref<const Eigen::VectorXd>& v,
+                                       const Eigen::Ref<const Eigen::VectorXd>& u,
+                                       const Eigen::Vector2d& anchor, double rate_per_sec,
+                                       Eigen::VectorXd* vdot, Eigen::Vector2d* lambda) {
+  SemiQuadDoubleSupportAffineMap map;
+  CalcSemiQuadDoubleSupportAffineMap(dynamics, q, v, anchor, rate_per_sec, &map);
+  *vdot = map.vdot0 + map.vdot_per_u * u;
+  if (lambda != nullptr) *lambda = map.lambda0 + map.lambda_per_u * u;
 }
 
 SemiQuadWalkerPlantOptions MakeSemiQuadDynamicDoubleSupportOptions(double duration_sec) {
@@ -596,33 +611,26 @@ SemiQuadDoubleSupportController::SemiQuadDoubleSupportController(const SemiQuadW
                                           &p, nullptr, nullptr);
           return p;
         }();
-        Eigen::VectorXd a0, col;
-        Eigen::Vector2d l0, l_col;
-        CalcSemiQuadDoubleSupportDynamics(dynamics_, x.head(5), x.tail(5), Eigen::VectorXd::Zero(4),
-                                          anchor, rate_per_sec_, &a0, &l0);
+        SemiQuadDoubleSupportAffineMap map;  // v' = a0 + A u, lambda = l0 + L u
+        CalcSemiQuadDoubleSupportAffineMap(dynamics_, x.head(5), x.tail(5), anchor, rate_per_sec_,
+                                           &map);
+        const Eigen::Vector3d a0 = map.vdot0.head(3);
+        const Eigen::Vector2d& l0 = map.lambda0;
+        const Eigen::Matrix<double, 2, 4>& L = map.lambda_per_u;
         Eigen::Matrix4d K;  // rows: q1'', q2'', q3'' (the motion), the squeeze
-        Eigen::Matrix<double, 2, 4> L;
-        for (int i = 0; i < 4; ++i) {
-          CalcSemiQuadDoubleSupportDynamics(dynamics_, x.head(5), x.tail(5),
-                                            Eigen::VectorXd::Unit(4, i), anchor, rate_per_sec_,
-                                            &col, &l_col);
-          K.block<3, 1>(0, i) = (col - a0).head(3);
-          L.col(i) = l_col - l0;
-        }
+        K.topRows(3) = map.vdot_per_u.topRows(3);
         // The motion alone fixes v' and so the total ground force m (a_cm - g); its
         // friction ratio r is the rear foot's target: lambda_x - r lambda_z = 0.
-        const Eigen::Vector4d u_motion = K.topRows(3).completeOrthogonalDecomposition().solve(
-            Eigen::Vector3d(w - a0.head(3)));
-        Eigen::VectorXd vdot;
-        CalcSemiQuadDoubleSupportDynamics(dynamics_, x.head(5), x.tail(5), u_motion, anchor,
-                                          rate_per_sec_, &vdot, nullptr);
+        const Eigen::Vector4d u_motion =
+            K.topRows(3).completeOrthogonalDecomposition().solve(Eigen::Vector3d(w - a0));
+        const Eigen::VectorXd vdot = map.vdot0 + map.vdot_per_u * u_motion;
         Eigen::Vector2d f_total;
         dynamics_.calc_ground_reaction(x.head(5), x.tail(5), vdot, &f_total);
         // (With no vertical load there is no friction to share: leave the rear foot none.)
         const double r = std::abs(f_total.y()) > 1e-9 ? f_total.x() / f_total.y() : 0.0;
         K.row(3) = L.row(0) - r * L.row(1);
         Eigen::Vector4d rhs;
-        rhs << w - a0.head(3), r * l0.y() - l0.x();
+        rhs << w - a0, r * l0.y() - l0.x();
         *u = K.partialPivLu().solve(rhs);
       },
       Prerequisites().AndInput(0).AndInput(1).AndInput(2).AndInput(3).AndInput(4));

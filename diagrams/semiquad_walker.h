@@ -100,6 +100,16 @@ void CalcSemiQuadSwingFootKinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
 /// the foot height. The rear foot is then 0.07 mm behind where the phase-2 landing put it.
 double CalcSemiQuadPhase3GroundTheta();
 
+/// The double support's dynamics as the affine map of the torques u (4) that they are:
+/// v' = vdot0 + vdot_per_u u, lambda = lambda0 + lambda_per_u u
+/// (CalcSemiQuadDoubleSupportDynamics() for one u).
+struct SemiQuadDoubleSupportAffineMap {
+  Eigen::Matrix<double, 5, 1> vdot0;
+  Eigen::Matrix<double, 5, 4> vdot_per_u;
+  Eigen::Vector2d lambda0;
+  Eigen::Matrix<double, 2, 4> lambda_per_u;
+};
+
 /// The forward dynamics of the SemiQuad in double support (rear foot held):
 ///     M v' + C v + G = B u + J^T lambda,   J v' = -J' v - 2 a J v - a^2 (p - p0),
 /// solved as one linear system for v' (5) and lambda (2, the ground's force on the rear foot
@@ -110,6 +120,14 @@ void CalcSemiQuadDoubleSupportDynamics(const ManipulatorDynamics& dynamics,
                                        const Eigen::Ref<const Eigen::VectorXd>& u,
                                        const Eigen::Vector2d& anchor, double rate_per_sec,
                                        Eigen::VectorXd* vdot, Eigen::Vector2d* lambda);
+
+/// The same dynamics at (q, v) for every u at once: one evaluation of M, C v, G and one
+/// factorization (what a controller choosing u needs).
+void CalcSemiQuadDoubleSupportAffineMap(const ManipulatorDynamics& dynamics,
+                                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                                        const Eigen::Ref<const Eigen::VectorXd>& v,
+                                        const Eigen::Vector2d& anchor, double rate_per_sec,
+                                        SemiQuadDoubleSupportAffineMap* map);
 
 /// The SemiQuad pinned at its stance foot, with the gait's modes.
 ///
@@ -271,7 +289,7 @@ class SemiQuadNominalPhase {
 ///   the way for 2 s), near where the mass centre passes over the front foot: the phase-3
 ///   start itself cannot be reached on two feet (docs/semiquad_gait.md).
 /// - The law: the constrained dynamics give v' = a0 + A u and lambda = l0 + L u
-///   (CalcSemiQuadDoubleSupportDynamics() is affine in u). Three equations
+///   (CalcSemiQuadDoubleSupportAffineMap()). Three equations
 ///   (A u)_{1..3} = w - a0_{1..3}, w = q_ref'' + Kd (q_ref' - q') + Kp (q_ref - q) on
 ///   q1..q3, fix the motion; the fourth sets the squeeze between the feet, the one direction
 ///   of the torques that does not move the robot: the rear foot's friction ratio

@@ -10,6 +10,7 @@
 //
 // Usage: semiquad_walker [--steps N] [--json]
 //   --steps N   steps per walk (default 20)
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -95,7 +96,7 @@ int DoMain(int argc, char** argv) {
     if (w.steps_completed < 2) continue;
     std::printf("%-27s step %.4f cm in %.4f s, min normal force %.2f N", "",
                 100 * w.step_length_m, w.step_time_sec, w.min_normal_force_N);
-    if (w.min_rear_normal_force_N < 1e300)
+    if (std::isfinite(w.min_rear_normal_force_N))
       std::printf(" (rear foot %.2f N%s)", w.min_rear_normal_force_N,
                   w.min_rear_normal_force_N < 0 ? ", a pull" : "");
     std::printf(", deviation growth %.4f\n", w.deviation_growth);

@@ -172,7 +172,7 @@ TEST(SemiQuadWalkTest, StepToStepCycleWithTheDynamicDoubleSupportHasVanishingMul
   const LimitCycleSummary s = FindLimitCycle(walker.get_diagram(), *context, o);
   ASSERT_TRUE(s.converged) << s.message;
   // No reset now: a landing error is tracked out by the double support's PD (a double pole
-  // at -20 1/s over 2 s, e^-40), so the map is contracting far below 1 (measured 4.9e-10).
+  // at -20 1/s over 2 s, e^-40), so the map is contracting far below 1 (measured 6.2e-11, rounding noise).
   EXPECT_LT(s.spectral_radius, 1e-6);
   EXPECT_NEAR(s.period_sec, 4.5791, 1e-3);
 }

@@ -174,6 +174,26 @@ TEST(SemiQuadWalkerTest, Phase3GroundThetaPutsTheRearFootOnTheGroundWhereItLande
   EXPECT_DOUBLE_EQ(kinematic.phase3_start_theta(), 0.35);
 }
 
+TEST(SemiQuadWalkerTest, DoubleSupportAffineMapIsTheDynamicsForEveryTorque) {
+  const SemiQuadWalkerPlant plant(SemiQuadWalkerOptions{}.model);
+  const Eigen::VectorXd q = NominalLandingPose();
+  Eigen::VectorXd v(5);
+  v << -0.1, -0.5, 0.4, 0.2, -0.3;  // [rad/s], any
+  Eigen::Vector2d anchor;
+  CalcSemiQuadSwingFootKinematics(q, Eigen::VectorXd::Zero(5), &anchor, nullptr, nullptr);
+  SemiQuadDoubleSupportAffineMap map;
+  CalcSemiQuadDoubleSupportAffineMap(plant.manipulator_dynamics(), q, v, anchor, 20.0, &map);
+  Eigen::Vector4d u;
+  u << 3.0, -12.0, 5.0, 1.5;  // [N m]
+  Eigen::VectorXd vdot;
+  Eigen::Vector2d lambda;
+  CalcSemiQuadDoubleSupportDynamics(plant.manipulator_dynamics(), q, v, u, anchor, 20.0, &vdot,
+                                    &lambda);
+  // One factorization for all u against the solve for this u: equal to rounding.
+  EXPECT_LT((map.vdot0 + map.vdot_per_u * u - vdot).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((map.lambda0 + map.lambda_per_u * u - lambda).cwiseAbs().maxCoeff(), 1e-9);
+}
+
 TEST(SemiQuadWalkerTest, DynamicDoubleSupportGivesBothFeetTheSameFrictionRatio) {
   SemiQuadWalkerOptions options;
   options.plant = MakeSemiQuadDynamicDoubleSupportOptions();

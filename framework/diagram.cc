@@ -153,7 +153,20 @@ void Diagram::DispatchCalcTimeDerivatives(const Context& context,
   for (int k = 0; k < static_cast<int>(leaves_.size()); ++k) {
     const int n = leaves_[k]->num_continuous_states();
     if (n == 0) continue;
-    leaves_[k]->DoCalcTimeDerivatives(context.get_leaf_context(k), &scratch[k]);
+    try {
+      leaves_[k]->DoCalcTimeDerivatives(context.get_leaf_context(k), &scratch[k]);
+    } catch (...) {
+      internal::RethrowWithContext(internal::StrCat(
+          "the time derivatives of system '", leaves_[k]->GetPathName(), "'"));
+    }
+    if (scratch[k].size() != n) {
+      const auto written = scratch[k].size();
+      scratch[k].resize(n);
+      internal::ThrowLogicError(internal::StrCat(
+          "LeafSystem::DoCalcTimeDerivatives(): system '", leaves_[k]->GetPathName(),
+          "' resized its derivative vector to ", written, "; it has ", n,
+          " continuous states. Write the elements; do not resize."));
+    }
     derivatives->segment(leaf_xc_offsets_[k], n) = scratch[k];
   }
 }

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <exception>
+#include <new>
 #include <stdexcept>
 
 namespace poincare {
@@ -20,6 +22,42 @@ void Abort(const char* condition, const char* file, int line) {
                "triggered it.\n",
                condition, file, line);
   std::abort();
+}
+
+namespace {
+template <typename E>
+[[noreturn]] void ThrowNested(const std::string& where, const E& original) {
+  std::throw_with_nested(E(where + ": " + original.what()));
+}
+}  // namespace
+
+void RethrowWithContext(const std::string& where) {
+  // The most derived standard classes first: a handler catches its class and derived ones.
+  try {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    ThrowNested(where, e);
+  } catch (const std::domain_error& e) {
+    ThrowNested(where, e);
+  } catch (const std::length_error& e) {
+    ThrowNested(where, e);
+  } catch (const std::out_of_range& e) {
+    ThrowNested(where, e);
+  } catch (const std::logic_error& e) {
+    ThrowNested(where, e);
+  } catch (const std::range_error& e) {
+    ThrowNested(where, e);
+  } catch (const std::overflow_error& e) {
+    ThrowNested(where, e);
+  } catch (const std::underflow_error& e) {
+    ThrowNested(where, e);
+  } catch (const std::runtime_error& e) {
+    ThrowNested(where, e);
+  } catch (const std::exception& e) {
+    std::throw_with_nested(std::runtime_error(where + ": " + e.what()));
+  }
 }
 
 std::string DemangleTypeName(const std::type_info& info) {

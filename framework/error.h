@@ -28,6 +28,14 @@ std::string StrCat(const Args&... args) {
 
 /// The demangled name of a C++ type, for messages ("double", "poincare::HopperMode").
 std::string DemangleTypeName(const std::type_info& info);
+
+/// Call only inside a catch block. Rethrows the exception being handled with `where` put
+/// before its message ("where: original message"), keeping its standard type
+/// (std::invalid_argument stays std::invalid_argument, any other std::logic_error or
+/// std::runtime_error keeps its own class; other std::exceptions become std::runtime_error)
+/// and nesting the original (std::rethrow_if_nested reaches it). std::bad_alloc and
+/// exceptions not derived from std::exception are rethrown unchanged.
+[[noreturn]] void RethrowWithContext(const std::string& where);
 }  // namespace internal
 
 /// Formats a number the way messages and reports print it (shortest round-trip form).

@@ -18,13 +18,15 @@ const char* to_string(CrossingDirection direction) {
 }
 
 Guard::Guard(const LeafSystem* system, int index, std::string name,
-             CrossingDirection direction, Function function, Reset reset)
+             CrossingDirection direction, Function function, Reset reset,
+             GuardOptions options)
     : system_(system),
       index_(index),
       name_(std::move(name)),
       direction_(direction),
       function_(std::move(function)),
-      reset_(std::move(reset)) {}
+      reset_(std::move(reset)),
+      options_(options) {}
 
 double Guard::Evaluate(const LeafContext& context) const {
   system_->ValidateContext(context, "Guard::Evaluate()");

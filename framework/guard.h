@@ -3,26 +3,36 @@
 /// Guard: a named scalar function g(t, x, u) of a leaf system's context whose zero
 /// crossing is an event, with a crossing direction and an optional reset.
 ///
-/// Semantics (relied on by the Simulator and by PoincareSection):
+/// Semantics (relied on by the Simulator and by PoincareSection; docs/hybrid_events.md):
 ///  - kFalling triggers when g goes from > 0 to <= 0; kRising from < 0 to >= 0; kBoth
 ///    either. A guard that starts at exactly 0, or stays at 0 along the flow, does not
-///    trigger until it has first left zero to the pre-crossing side.
+///    trigger until it has first left zero to the pre-crossing side (a guard with a reset
+///    that leaves to its far side instead is reported: Simulator::get_warnings()).
 ///  - The simulator isolates the crossing time t* on the integrator's dense output to
-///    within the event time tolerance, and t* is on the far side: g(t*) has crossed (or is
-///    zero). The reset sees the state at t*, so a reset that leaves the state unchanged
-///    cannot re-trigger the same crossing.
-///  - A reset that leaves the state on the far side or on the surface cannot re-trigger
-///    the guard (a crossing needs the pre-crossing side first). A reset that puts the state
-///    back on the pre-crossing side within the re-arm band around zero disarms the guard
-///    until it leaves the band (SimulatorOptions::guard_rearm_band), so a reset that lands
-///    on or next to its own guard does not fire it again at once.
-///  - Guards crossing within one event time tolerance of each other are simultaneous;
-///    they fire in the order of the leaves (System::GetLeafSystems()) and, within a leaf,
-///    in declaration order, each reset seeing the state left by the previous ones.
+///    within the event time tolerance (or the spacing of doubles near t*, if coarser), and
+///    t* is on the far side: g(t*) has crossed (or is zero). The reset sees the state at t*.
+///  - After it fires, a guard whose state (after the resets) is on its far side or on the
+///    surface is held for four isolation widths and re-reads its side at the first sample
+///    after that: the way back across its own isolation margin, when a reset reverses the
+///    motion (a bounce), is not a crossing, for kBoth guards too.
+///  - A reset that puts the state back on the pre-crossing side within the re-arm band
+///    around zero disarms the guard until it leaves the band
+///    (SimulatorOptions::guard_rearm_band), so a reset that lands next to its own guard
+///    does not fire it again at once (and, if the flow then carries it through, that is
+///    reported as a warning). One clearly beyond the band can fire again.
+///  - Crossings are simultaneous when they form one group: t* is the latest crossing
+///    within one event time tolerance of the earliest, and every guard that has crossed by
+///    t* (its value there decides) fires at t*. They fire in the order of the leaves
+///    (System::GetLeafSystems()) and, within a leaf, in declaration order, each reset
+///    seeing the state left by the previous ones. A group is one instant for Zeno.
 ///  - A guard without a reset is a witness: it is detected, logged and can stop a run (a
 ///    Poincaré section), but changes nothing.
+///  - Sampling: at the integrator's steps and interior points, or every
+///    GuardOptions::max_sampling_interval_sec; a crossing and re-crossing between two
+///    samples is not seen.
 
 #include <functional>
+#include <limits>
 #include <string>
 
 namespace poincare {
@@ -39,6 +49,17 @@ enum class CrossingDirection {
 
 /// "rising", "falling" or "both".
 const char* to_string(CrossingDirection direction);
+
+/// How a guard is sampled; given to LeafSystem::DeclareGuard().
+struct GuardOptions {
+  /// The longest time [s] between two samples of this guard along the dense output. A
+  /// crossing and re-crossing closer together than the samples is not seen (the guard has
+  /// the same sign at both samples), so set this below the shortest time the guard can
+  /// spend on one side of its surface: for g = sin(w x(t)), below pi / (w max|x'|). The
+  /// default (infinity) samples at the integrator's steps and their interior points only
+  /// (SimulatorOptions::guard_samples_per_step).
+  double max_sampling_interval_sec = std::numeric_limits<double>::infinity();
+};
 
 /// A guard of a leaf system; made only by LeafSystem::DeclareGuard().
 class Guard {
@@ -57,6 +78,7 @@ class Guard {
   const LeafSystem& get_system() const { return *system_; }
   int get_index() const { return index_; }
   bool has_reset() const { return static_cast<bool>(reset_); }
+  const GuardOptions& get_options() const { return options_; }
 
   /// Evaluates g in `context` (a context of this guard's system).
   double Evaluate(const LeafContext& context) const;
@@ -71,7 +93,7 @@ class Guard {
  private:
   friend class LeafSystem;
   Guard(const LeafSystem* system, int index, std::string name, CrossingDirection direction,
-        Function function, Reset reset);
+        Function function, Reset reset, GuardOptions options);
 
   const LeafSystem* system_;
   int index_;
@@ -79,6 +101,7 @@ class Guard {
   CrossingDirection direction_;
   Function function_;
   Reset reset_;
+  GuardOptions options_;
 };
 
 }  // namespace poincare

@@ -133,7 +133,8 @@ int LeafSystem::DeclareNumericParameter(std::string name, const Eigen::VectorXd&
 }
 
 const Guard& LeafSystem::DeclareGuard(std::string name, CrossingDirection direction,
-                                      Guard::Function function, Guard::Reset reset) {
+                                      Guard::Function function, Guard::Reset reset,
+                                      GuardOptions options) {
   CheckNotFinalized("DeclareGuard()");
   POINCARE_THROW_UNLESS(!name.empty(), "LeafSystem::DeclareGuard(): system '", GetPathName(),
                         "' declares a guard with an empty name.");
@@ -141,9 +142,14 @@ const Guard& LeafSystem::DeclareGuard(std::string name, CrossingDirection direct
                         "' declares two guards named '", name, "'; guard names must be unique.");
   POINCARE_THROW_UNLESS(static_cast<bool>(function), "LeafSystem::DeclareGuard(): guard '", name,
                         "' of system '", GetPathName(), "' has no function.");
+  POINCARE_THROW_UNLESS(options.max_sampling_interval_sec > 0.0,
+                        "LeafSystem::DeclareGuard(): guard '", name, "' of system '",
+                        GetPathName(), "': GuardOptions::max_sampling_interval_sec must be > 0 "
+                        "(infinity for no bound); it is ", options.max_sampling_interval_sec,
+                        ".");
   guards_.push_back(std::unique_ptr<Guard>(new Guard(this, num_guards(), std::move(name),
                                                      direction, std::move(function),
-                                                     std::move(reset))));
+                                                     std::move(reset), options)));
   return *guards_.back();
 }
 
@@ -222,7 +228,12 @@ void LeafSystem::DispatchSetDefaultContext(Context* context) const {
 
 void LeafSystem::DispatchCalcTimeDerivatives(const Context& context,
                                              Eigen::VectorXd* derivatives) const {
-  DoCalcTimeDerivatives(static_cast<const LeafContext&>(context), derivatives);
+  try {
+    DoCalcTimeDerivatives(static_cast<const LeafContext&>(context), derivatives);
+  } catch (...) {
+    internal::RethrowWithContext(
+        internal::StrCat("the time derivatives of system '", GetPathName(), "'"));
+  }
 }
 
 void LeafSystem::GetLeafSystems(std::vector<const LeafSystem*>* leaves) const {

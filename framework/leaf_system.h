@@ -149,7 +149,8 @@ class LeafSystem : public System {
   int DeclareNumericParameter(std::string name, const Eigen::VectorXd& default_value);
   /// Declares a guard; see guard.h for the semantics. Names must be unique in the system.
   const Guard& DeclareGuard(std::string name, CrossingDirection direction,
-                            Guard::Function function, Guard::Reset reset = {});
+                            Guard::Function function, Guard::Reset reset = {},
+                            GuardOptions options = {});
   /// Declares a periodic discrete update at t = offset + k * period [s].
   void DeclarePeriodicDiscreteUpdate(double period_sec, double offset_sec,
                                      decltype(PeriodicDiscreteUpdate::update) update);

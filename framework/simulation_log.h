@@ -17,6 +17,10 @@ struct EventRecord {
   std::string system_path;     ///< Its system's path ("diagram/hopper1"); empty for witnesses.
   Eigen::VectorXd state_before;  ///< Continuous state of the whole system at t*, before reset.
   Eigen::VectorXd state_after;   ///< ... and after the reset (equal for a witness).
+  /// The width [s] of the final bracket of this guard's own crossing: the true crossing is
+  /// within it before time_sec. At most the event time tolerance, unless t is so large
+  /// that doubles near it are spaced more widely.
+  double isolation_width_sec{};
 };
 
 /// The list of events of a run, in order.
@@ -26,6 +30,9 @@ class EventLog {
   int size() const { return static_cast<int>(records_.size()); }
   const EventRecord& operator[](int i) const { return records_.at(i); }
   void Add(EventRecord record) { records_.push_back(std::move(record)); }
+  /// The last record, for the simulator to complete (a reset withheld at a stop and
+  /// applied on resume). The log must not be empty.
+  EventRecord& mutable_last() { return records_.back(); }
   void Clear() { records_.clear(); }
   /// Events of one guard (by its own name, or "system_path/guard").
   std::vector<EventRecord> Filter(const std::string& guard) const;

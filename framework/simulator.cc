@@ -96,6 +96,8 @@ void Simulator::BuildSlots() {
       slot.leaf = k;
       slot.name = leaves[k]->GetPathName() + "/" + guard.get_name();
       slot.direction = guard.get_direction();
+      slot.max_sampling_interval = guard.get_options().max_sampling_interval_sec;
+      min_sampling_interval_ = std::min(min_sampling_interval_, slot.max_sampling_interval);
       slots_.push_back(std::move(slot));
     }
     for (int u = 0; u < static_cast<int>(leaves[k]->periodic_discrete_updates().size()); ++u)
@@ -105,15 +107,21 @@ void Simulator::BuildSlots() {
 }
 
 int Simulator::AddWitness(std::string name, CrossingDirection direction,
-                          std::function<double(const Context&)> function) {
+                          std::function<double(const Context&)> function, GuardOptions options) {
   POINCARE_THROW_UNLESS(static_cast<bool>(function), "Simulator::AddWitness(): witness '", name,
                         "' has no function.");
   POINCARE_THROW_UNLESS(FindGuardSlot(name) < 0, "Simulator::AddWitness(): a guard or witness "
                         "named '", name, "' exists already.");
+  POINCARE_THROW_UNLESS(options.max_sampling_interval_sec > 0.0, "Simulator::AddWitness(): "
+                        "witness '", name, "': GuardOptions::max_sampling_interval_sec must be "
+                        "> 0 (infinity for no bound); it is ", options.max_sampling_interval_sec,
+                        ".");
   GuardSlot slot;
   slot.name = std::move(name);
   slot.direction = direction;
   slot.witness = std::move(function);
+  slot.max_sampling_interval = options.max_sampling_interval_sec;
+  min_sampling_interval_ = std::min(min_sampling_interval_, slot.max_sampling_interval);
   slots_.push_back(std::move(slot));
   needs_initialize_ = true;
   return static_cast<int>(slots_.size()) - 1;
@@ -206,6 +214,7 @@ void Simulator::ClearLogs() {
   state_log_.Clear();
   for (auto& p : port_logs_) p.log.Clear();
   event_log_.Clear();
+  warnings_.clear();
 }
 
 Simulator::Statistics Simulator::get_statistics() const {
@@ -220,8 +229,60 @@ Simulator::Statistics Simulator::get_statistics() const {
 double Simulator::EvaluateSlot(int k) {
   ++stats_.guard_evaluations;
   const GuardSlot& slot = slots_[k];
-  if (slot.guard != nullptr) return slot.guard->Evaluate(context_->get_leaf_context(slot.leaf));
-  return slot.witness(*context_);
+  try {
+    if (slot.guard != nullptr)
+      return slot.guard->Evaluate(context_->get_leaf_context(slot.leaf));
+    return slot.witness(*context_);
+  } catch (...) {
+    internal::RethrowWithContext(internal::StrCat("Simulator::AdvanceTo(): at t = ",
+                                                  FormatNumber(context_->get_time()), " s, ",
+                                                  DescribeSlot(k)));
+  }
+}
+
+bool Simulator::PredicateHolds() {
+  if (!predicate_) return false;
+  try {
+    return predicate_(*context_);
+  } catch (...) {
+    internal::RethrowWithContext(internal::StrCat("Simulator::AdvanceTo(): at t = ",
+                                                  FormatNumber(context_->get_time()),
+                                                  " s, the stop predicate"));
+  }
+}
+
+std::string Simulator::DescribeSlot(int k) const {
+  const GuardSlot& slot = slots_[k];
+  return slot.guard != nullptr ? slot.guard->GetDescription() : "witness '" + slot.name + "'";
+}
+
+bool Simulator::IsFarSide(int k, double g) const {
+  switch (slots_[k].direction) {
+    case CrossingDirection::kRising:
+      return g > 0.0;
+    case CrossingDirection::kFalling:
+      return g < 0.0;
+    case CrossingDirection::kBoth:
+      return false;  // either side is some crossing's pre-crossing side
+  }
+  return false;
+}
+
+std::optional<SimulatorStatus> Simulator::CheckGuardValues(const Eigen::VectorXd& values) {
+  for (int k = 0; k < values.size(); ++k) {
+    if (std::isfinite(values[k])) continue;
+    const GuardSlot& slot = slots_[k];
+    const double t = context_->get_time();
+    return SimulatorStatus(
+        SimulatorStatus::Reason::kNonFiniteState, t,
+        internal::StrCat("Simulator::AdvanceTo(): ", DescribeSlot(k), " is ", values[k],
+                         " at t = ", FormatNumber(t),
+                         " s; a guard must be finite wherever the run goes, or its "
+                         "crossings cannot be found. The logs up to that time are kept."),
+        slot.guard != nullptr ? slot.guard->get_name() : slot.name,
+        slot.guard != nullptr ? slot.guard->get_system().GetPathName() : "");
+  }
+  return std::nullopt;
 }
 
 void Simulator::EvaluateAllSlots(Eigen::VectorXd* values) {
@@ -258,11 +319,18 @@ void Simulator::Initialize() {
   OdeFunction f = [this](double t, const Eigen::VectorXd& x, Eigen::VectorXd* xdot) {
     context_->SetTime(t);
     context_->SetContinuousStateVector(x);
-    system_->CalcTimeDerivatives(*context_, xdot);
+    try {
+      system_->CalcTimeDerivatives(*context_, xdot);
+    } catch (...) {
+      internal::RethrowWithContext(
+          internal::StrCat("Simulator::AdvanceTo(): at t = ", FormatNumber(t), " s"));
+    }
   };
   integrator_ = Integrator::Make(options_.scheme, std::move(f), options_.integrator);
   const double t0 = context_->get_time();
   integrator_->Reset(t0, context_->CopyContinuousStateVector());
+  for (UpdateSlot& u : updates_)
+    if (u.last_applied_time > t0) u.last_applied_time = -1e300;
   std::vector<const LeafSystem*> leaves;
   system_->GetLeafSystems(&leaves);
   for (UpdateSlot& u : updates_) {
@@ -278,8 +346,20 @@ void Simulator::Initialize() {
       u.next_time = p.offset_sec + u.k * p.period_sec;
     }
   }
+  // Time moved back (a rewound context): the history of earlier firings and updates is
+  // of another run, not of this one.
+  for (GuardSlot& slot : slots_)
+    if (slot.last_fired_time > t0) slot.last_fired_time = -std::numeric_limits<double>::infinity();
+  if (last_per_step_time_ > t0) last_per_step_time_ = -1e300;
+  withheld_reset_slot_ = -1;  // the context was changed: its state is the caller's
   EvaluateAllSlots(&g_prev_);
-  for (auto& slot : slots_) slot.armed = true;
+  for (int k = 0; k < static_cast<int>(slots_.size()); ++k) {
+    GuardSlot& slot = slots_[k];
+    slot.arming = Arming::kArmed;
+    // A guard starting exactly on its surface cannot fire until it has left it to its
+    // pre-crossing side (guard.h); if it leaves to the far side, say so.
+    slot.warn_on_pass = g_prev_[k] == 0.0 && slot.guard != nullptr && slot.guard->has_reset();
+  }
   recent_event_times_.clear();
   next_log_time_ = t0;
   needs_initialize_ = false;
@@ -302,7 +382,13 @@ bool Simulator::ApplyDueDiscreteUpdates(double t) {
     if (u.next_time > t + slack) continue;
     const LeafContext& leaf = context_->get_leaf_context(u.leaf);
     std::vector<Eigen::VectorXd> next = leaf.get_discrete_state_groups();
-    leaves[u.leaf]->periodic_discrete_updates()[u.index].update(leaf, &next);
+    try {
+      leaves[u.leaf]->periodic_discrete_updates()[u.index].update(leaf, &next);
+    } catch (...) {
+      internal::RethrowWithContext(internal::StrCat(
+          "Simulator::AdvanceTo(): at t = ", FormatNumber(t), " s, periodic discrete update ",
+          u.index, " of system '", leaves[u.leaf]->GetPathName(), "'"));
+    }
     pending.emplace_back(u.leaf, std::move(next));
     u.last_applied_time = u.next_time;
     const PeriodicDiscreteUpdate& p = leaves[u.leaf]->periodic_discrete_updates()[u.index];
@@ -321,7 +407,15 @@ void Simulator::RunPerStepUpdates() {
   last_per_step_time_ = context_->get_time();
   for (int k = 0; k < context_->num_leaf_contexts(); ++k) {
     LeafContext& leaf = context_->GetMutableLeafContext(k);
-    for (const auto& update : leaf.get_leaf_system().per_step_updates()) update(&leaf);
+    for (const auto& update : leaf.get_leaf_system().per_step_updates()) {
+      try {
+        update(&leaf);
+      } catch (...) {
+        internal::RethrowWithContext(internal::StrCat(
+            "Simulator::AdvanceTo(): at t = ", FormatNumber(last_per_step_time_),
+            " s, a per-step update of system '", leaf.get_leaf_system().GetPathName(), "'"));
+      }
+    }
   }
 }
 
@@ -414,6 +508,29 @@ SimulatorStatus Simulator::MakeNonFiniteStatus(const char* what) {
                          "", system_path);
 }
 
+SimulatorStatus Simulator::MakeStepTooSmallStatus() {
+  const double t = integrator_->time();
+  const double size = integrator_->state().lpNorm<Eigen::Infinity>();
+  // A solution that blows up in finite time makes the step collapse too; it is told
+  // apart by the size of the state against the size at the start of the call.
+  const bool diverged = size > 1e8 * std::max(1.0, start_state_size_);
+  return SimulatorStatus(
+      SimulatorStatus::Reason::kStepSizeTooSmall, t,
+      diverged
+          ? internal::StrCat("Simulator::AdvanceTo(): the solution diverged: the largest "
+                             "element of the state grew from ", FormatNumber(start_state_size_),
+                             " to ", FormatNumber(size), " by t = ", FormatNumber(t),
+                             " s, where the integrator ", integrator_->name(),
+                             " needed a step below min_step_sec = ",
+                             FormatNumber(options_.integrator.min_step_sec),
+                             " s; the dynamics may blow up in finite time there.")
+          : internal::StrCat("Simulator::AdvanceTo(): the integrator ", integrator_->name(),
+                             " needed a step below min_step_sec = ",
+                             FormatNumber(options_.integrator.min_step_sec), " s at t = ",
+                             FormatNumber(t), " s to meet its tolerance; the dynamics may be "
+                             "stiff or discontinuous there (a missing guard?)."));
+}
+
 SimulatorStatus Simulator::Finish(SimulatorStatus status) {
   // A run that stops early ends its periodic logs with the state where it stopped, so the
   // log always reaches the end of what was computed (a run that reaches its end time
@@ -435,16 +552,20 @@ SimulatorStatus Simulator::Finish(SimulatorStatus status) {
   return status;
 }
 
-double Simulator::IsolateCrossing(int k, double a, double b, double ga, double gb) {
+Simulator::Crossing Simulator::IsolateCrossing(int k, double a, double b, double ga,
+                                               double gb) {
   // Illinois (modified regula falsi) on g(t) along the dense output, keeping the
   // bracket: not crossed at a, crossed at b. Falls back to bisection when the bracket
-  // stops halving.
+  // stops halving. Where doubles near t are spaced more widely than the tolerance, the
+  // bracket closes at that spacing instead.
   const double g_ref = ga;
   const double tol = options_.event_time_tolerance_sec;
   int side = 0;
   double fa = ga, fb = gb;
   double width_before = b - a;
   for (int iteration = 0; b - a > tol && iteration < 300; ++iteration) {
+    const double spacing = std::nextafter(b, std::numeric_limits<double>::infinity()) - b;
+    if (b - a <= 4.0 * spacing) break;
     double t = (fa != fb) ? b - fb * (b - a) / (fb - fa) : 0.5 * (a + b);
     if ((iteration % 4 == 3 && b - a > 0.5 * width_before) || !(t > a && t < b)) {
       t = 0.5 * (a + b);
@@ -453,6 +574,7 @@ double Simulator::IsolateCrossing(int k, double a, double b, double ga, double g
     // Keep trial points off the ends so that the bracket can close to the tolerance.
     const double margin = 0.25 * std::min(tol, b - a);
     t = std::clamp(t, a + margin, b - margin);
+    if (!(t > a && t < b)) break;  // no double strictly inside: at the resolution of t
     SetContextToDense(t);
     const double g = EvaluateSlot(k);
     if (IsTriggered(k, g_ref, g)) {
@@ -467,7 +589,228 @@ double Simulator::IsolateCrossing(int k, double a, double b, double ga, double g
       side = +1;
     }
   }
-  return b;
+  return {k, b, b - a};
+}
+
+void Simulator::UpdateArming(int k, double t, double g) {
+  GuardSlot& slot = slots_[k];
+  const bool leaves = slot.arming == Arming::kArmed
+                          ? g != 0.0
+                          : slot.arming == Arming::kHeld
+                                ? t > slot.hold_until
+                                : std::abs(g) > options_.guard_rearm_band;
+  if (!leaves) return;
+  if (slot.warn_on_pass && IsFarSide(k, g))
+    warnings_.push_back(
+        {t, slot.name,
+         internal::StrCat(DescribeSlot(k), " passed through its surface to its far side "
+                          "without firing, at about t = ", FormatNumber(t), " s: it ",
+                          slot.arming == Arming::kInBand
+                              ? "was left by its own reset within guard_rearm_band of the "
+                                "surface, on the pre-crossing side, and re-armed only beyond it"
+                              : "started exactly on its surface (a crossing needs the "
+                                "pre-crossing side first)",
+                          ". Start the run off the surface, or make the reset move the state "
+                          "clearly away from it.")});
+  slot.warn_on_pass = false;
+  slot.arming = Arming::kArmed;
+}
+
+void Simulator::RearmAfterEvent(const std::vector<Crossing>& group,
+                                const Eigen::VectorXd& g_before, double t_event) {
+  // g_prev_ holds the values after the resets. A guard the resets left on its
+  // pre-crossing side within the band would fire again at once: it waits until it has
+  // left the band. Any other fired guard is on its far side or on the surface, within its
+  // isolation margin of it: it is held for a few margins, so that a reset that reverses
+  // the motion (a bounce) does not read the way back across the margin as a new crossing
+  // of an either-direction guard; its side is read again at the first sample after that.
+  const double tol = options_.event_time_tolerance_sec;
+  for (const Crossing& c : group) {
+    GuardSlot& slot = slots_[c.slot];
+    const double g = g_prev_[c.slot];
+    const double before = g_before[c.slot];
+    const bool pre_side = (before > 0.0 && g > 0.0) || (before < 0.0 && g < 0.0);
+    if (pre_side && std::abs(g) > options_.guard_rearm_band) {
+      slot.arming = Arming::kArmed;  // moved clearly back: it can cross again
+    } else if (pre_side) {
+      slot.arming = Arming::kInBand;
+      slot.warn_on_pass = slot.guard != nullptr && slot.guard->has_reset();
+    } else {
+      slot.arming = Arming::kHeld;
+      slot.hold_until = t_event + 4.0 * std::max(tol, c.width);
+    }
+  }
+}
+
+void Simulator::ApplyWithheldReset() {
+  const int k = withheld_reset_slot_;
+  withheld_reset_slot_ = -1;
+  GuardSlot& slot = slots_[k];
+  const double t = context_->get_time();
+  try {
+    slot.guard->ApplyReset(&context_->GetMutableLeafContext(slot.leaf));
+  } catch (...) {
+    internal::RethrowWithContext(internal::StrCat(
+        "Simulator::AdvanceTo(): at t = ", FormatNumber(t), " s, the withheld reset of ",
+        DescribeSlot(k)));
+  }
+  // The stop recorded the event with the state before the reset on both sides.
+  if (options_.record_events && event_log_.size() > 0)
+    event_log_.mutable_last().state_after = context_->CopyContinuousStateVector();
+  Eigen::VectorXd g_before = g_prev_;
+  g_before[k] = withheld_pre_value_;
+  integrator_->Reset(t, context_->CopyContinuousStateVector());
+  EvaluateAllSlots(&g_prev_);
+  RearmAfterEvent({{k, t, options_.event_time_tolerance_sec}}, g_before, t);
+  RunPerStepUpdates();
+  if ((log_state_ || !port_logs_.empty()) && options_.log_period_sec <= 0.0) SampleLogs(t);
+}
+
+std::optional<SimulatorStatus> Simulator::FireEarliestGroup(double t0, double a, double b,
+                                                            const Eigen::VectorXd& g_a,
+                                                            const Eigen::VectorXd& g_b) {
+  const int num_slots = static_cast<int>(slots_.size());
+  const double tol = options_.event_time_tolerance_sec;
+  // Isolate each crossing in [a, b].
+  std::vector<Crossing> crossings;
+  for (int k = 0; k < num_slots; ++k)
+    if (slots_[k].arming == Arming::kArmed && IsTriggered(k, g_a[k], g_b[k]))
+      crossings.push_back(IsolateCrossing(k, a, b, g_a[k], g_b[k]));
+  // The group's time: the latest crossing within the tolerance of the earliest one.
+  double t_min = std::numeric_limits<double>::infinity();
+  for (const Crossing& c : crossings) t_min = std::min(t_min, c.time);
+  double t_event = t_min;
+  for (const Crossing& c : crossings)
+    if (c.time <= t_min + tol) t_event = std::max(t_event, c.time);
+  // The group: every guard that has crossed by t_event. A guard whose own bracket ends
+  // later than t_min + tol may have crossed by t_event all the same; its value there
+  // decides, so that no crossing is left behind on the far side unfired.
+  SetContextToDense(t_event);
+  std::vector<Crossing> group;
+  for (const Crossing& c : crossings) {
+    if (c.time <= t_min + tol) {
+      group.push_back(c);
+      continue;
+    }
+    const double g = EvaluateSlot(c.slot);
+    if (IsTriggered(c.slot, g_a[c.slot], g)) group.push_back(c);
+  }
+  std::sort(group.begin(), group.end(),
+            [](const Crossing& x, const Crossing& y) { return x.slot < y.slot; });
+  if (log_state_ || !port_logs_.empty()) SampleLogsDense(t0, t_event);
+
+  bool stop = false;
+  std::string stop_name;
+  for (const Crossing& c : group) {
+    const int k = c.slot;
+    GuardSlot& slot = slots_[k];
+    EventRecord record;
+    record.time_sec = t_event;
+    record.isolation_width_sec = c.width;
+    if (c.width > tol) ++stats_.events_at_time_resolution;
+    record.state_before = context_->CopyContinuousStateVector();
+    ++slot.fired;
+    ++stats_.events;
+    const bool is_stop = (k == stop_slot_ && slot.fired >= stop_target_);
+    if (slot.guard != nullptr) {
+      if (is_stop && !stop_apply_reset_) {
+        if (slot.guard->has_reset()) {
+          withheld_reset_slot_ = k;
+          withheld_pre_value_ = g_a[k];
+        }
+      } else {
+        const int n = context_->get_leaf_context(slot.leaf).num_continuous_states();
+        try {
+          slot.guard->ApplyReset(&context_->GetMutableLeafContext(slot.leaf));
+        } catch (...) {
+          internal::RethrowWithContext(internal::StrCat("Simulator::AdvanceTo(): at t = ",
+                                                        FormatNumber(t_event),
+                                                        " s, the reset of ", DescribeSlot(k)));
+        }
+        const int n_after = context_->get_leaf_context(slot.leaf).num_continuous_states();
+        POINCARE_THROW_UNLESS(n_after == n, "Simulator::AdvanceTo(): at t = ",
+                              FormatNumber(t_event), " s, the reset of ", DescribeSlot(k),
+                              " resized its system's continuous state from ", n, " to ",
+                              n_after, " elements; a reset changes the values, not the size.");
+      }
+    }
+    record.state_after = context_->CopyContinuousStateVector();
+    if (slot.guard != nullptr) {
+      record.guard_name = slot.guard->get_name();
+      record.system_path = slot.guard->get_system().GetPathName();
+    } else {
+      record.guard_name = slot.name;
+    }
+    if (options_.record_events) event_log_.Add(std::move(record));
+    if (is_stop) {
+      stop = true;
+      stop_name = slot.name;
+    }
+  }
+  integrator_->Reset(t_event, context_->CopyContinuousStateVector());
+  EvaluateAllSlots(&g_prev_);
+  if (auto failure = CheckGuardValues(g_prev_)) return failure;
+  RearmAfterEvent(group, g_a, t_event);
+  RunPerStepUpdates();
+  if (log_state_ || !port_logs_.empty()) {
+    if (options_.log_period_sec <= 0.0) SampleLogs(t_event);
+    next_log_time_ = std::max(next_log_time_, t_event);
+  }
+
+  // Zeno: an instant with events counts once, however many guards fire at it.
+  recent_event_times_.push_back(t_event);
+  while (!recent_event_times_.empty() &&
+         recent_event_times_.front() < t_event - options_.zeno_window_sec)
+    recent_event_times_.pop_front();
+  // One guard firing twice closer than a few time tolerances cannot be resolved.
+  int unresolvable = -1;
+  double gap = 0.0;
+  for (const Crossing& c : group) {
+    GuardSlot& slot = slots_[c.slot];
+    if (slot.fired >= 2 && t_event - slot.last_fired_time < 100.0 * tol) {
+      unresolvable = c.slot;
+      gap = t_event - slot.last_fired_time;
+    }
+    slot.last_fired_time = t_event;
+  }
+  const bool too_many = static_cast<int>(recent_event_times_.size()) >= options_.zeno_max_events;
+  if (unresolvable >= 0 || too_many) {
+    const int k = unresolvable >= 0 ? unresolvable : group.back().slot;
+    const GuardSlot& last = slots_[k];
+    const std::string why =
+        unresolvable >= 0
+            ? internal::StrCat(DescribeSlot(k), " fired twice ", FormatNumber(gap),
+                               " s apart, less than 100 event time tolerances (",
+                               FormatNumber(100.0 * tol), " s): its crossings cannot be "
+                               "resolved")
+            : internal::StrCat(recent_event_times_.size(), " event instants (the last at ",
+                               DescribeSlot(k), ") within ",
+                               FormatNumber(options_.zeno_window_sec),
+                               " s (SimulatorOptions::zeno_max_events = ",
+                               options_.zeno_max_events, " within zeno_window_sec)");
+    return SimulatorStatus(
+        SimulatorStatus::Reason::kZeno, t_event,
+        internal::StrCat("Simulator::AdvanceTo(): Zeno run stopped at t = ",
+                         FormatNumber(t_event), " s: ", why,
+                         "; the logs up to that time are kept."),
+        last.guard ? last.guard->get_name() : last.name,
+        last.guard ? last.guard->get_system().GetPathName() : "",
+        static_cast<long long>(recent_event_times_.size()));
+  }
+  if (stop) {
+    return SimulatorStatus(
+        SimulatorStatus::Reason::kReachedGuard, t_event,
+        internal::StrCat("Simulator::AdvanceTo(): stopped at guard '", stop_name, "' at t = ",
+                         FormatNumber(t_event), " s."),
+        stop_name, "", slots_[stop_slot_].fired);
+  }
+  if (PredicateHolds()) {
+    return SimulatorStatus(
+        SimulatorStatus::Reason::kPredicateSatisfied, t_event,
+        internal::StrCat("Simulator::AdvanceTo(): the stop predicate held at t = ",
+                         FormatNumber(t_event), " s."));
+  }
+  return std::nullopt;
 }
 
 SimulatorStatus Simulator::AdvanceTo(double t_final_sec) {
@@ -479,6 +822,9 @@ SimulatorStatus Simulator::AdvanceTo(double t_final_sec) {
                         FormatNumber(context_->get_time()), " s.");
   if (!context_->CopyContinuousStateVector().allFinite())
     return Finish(MakeNonFiniteStatus("the initial state is not finite"));
+  start_state_size_ = context_->CopyContinuousStateVector().lpNorm<Eigen::Infinity>();
+  if (auto failure = CheckGuardValues(g_prev_)) return Finish(*failure);
+  if (withheld_reset_slot_ >= 0) ApplyWithheldReset();
   const int num_slots = static_cast<int>(slots_.size());
   const int samples = options_.guard_samples_per_step;
   long long steps_this_call = 0;
@@ -494,6 +840,7 @@ SimulatorStatus Simulator::AdvanceTo(double t_final_sec) {
       ApplyDueDiscreteUpdates(t);
       integrator_->Reset(t, context_->CopyContinuousStateVector());
       EvaluateAllSlots(&g_prev_);
+      if (auto failure = CheckGuardValues(g_prev_)) return Finish(*failure);
       RunPerStepUpdates();
       continue;
     }
@@ -518,47 +865,44 @@ SimulatorStatus Simulator::AdvanceTo(double t_final_sec) {
       context_->SetContinuousStateVector(integrator_->state());
       if (outcome == StepOutcome::kNonFiniteDerivative)
         return Finish(MakeNonFiniteStatus("the state or its derivative became non-finite"));
-      return Finish(SimulatorStatus(
-          SimulatorStatus::Reason::kStepSizeTooSmall, integrator_->time(),
-          internal::StrCat("Simulator::AdvanceTo(): the integrator ", integrator_->name(),
-                           " needed a step below min_step_sec = ",
-                           FormatNumber(options_.integrator.min_step_sec), " s at t = ",
-                           FormatNumber(integrator_->time()),
-                           " s to meet its tolerance; the dynamics may be stiff or "
-                           "discontinuous there (a missing guard?).")));
+      return Finish(MakeStepTooSmallStatus());
     }
     const double t0 = integrator_->previous_time();
     const double t1 = integrator_->time();
 
-    // Scan the step for crossings.
-    int triggered_interval = -1;
+    // Scan the step for crossings: at guard_samples_per_step interior points and the step
+    // end, or more densely where a guard bounds its sampling interval.
+    int intervals = samples + 1;
+    if (min_sampling_interval_ < t1 - t0)
+      intervals = std::max<long long>(
+          intervals, static_cast<long long>(std::ceil((t1 - t0) / min_sampling_interval_)));
+    bool triggered = false;
     double a = t0, b = t1;
     Eigen::VectorXd g_a = g_prev_;
-    for (int m = 1; m <= samples + 1 && num_slots > 0; ++m) {
-      const double s = m == samples + 1 ? t1 : t0 + (t1 - t0) * m / (samples + 1);
-      if (m == samples + 1) {
+    for (int m = 1; m <= intervals && num_slots > 0; ++m) {
+      const double s = m == intervals ? t1 : t0 + (t1 - t0) * m / intervals;
+      if (m == intervals) {
         context_->SetTime(t1);
         context_->SetContinuousStateVector(integrator_->state());
       } else {
         SetContextToDense(s);
       }
       EvaluateAllSlots(&g_work_);
-      bool any = false;
-      for (int k = 0; k < num_slots; ++k)
-        if (slots_[k].armed && IsTriggered(k, g_a[k], g_work_[k])) any = true;
-      if (any) {
-        triggered_interval = m;
-        a = m == 1 ? t0 : t0 + (t1 - t0) * (m - 1) / (samples + 1);
+      if (auto failure = CheckGuardValues(g_work_)) return Finish(*failure);
+      for (int k = 0; k < num_slots && !triggered; ++k)
+        triggered = slots_[k].arming == Arming::kArmed && IsTriggered(k, g_a[k], g_work_[k]);
+      if (triggered) {
+        a = m == 1 ? t0 : t0 + (t1 - t0) * (m - 1) / intervals;
         b = s;
         break;
       }
       for (int k = 0; k < num_slots; ++k)
-        if (!slots_[k].armed && std::abs(g_work_[k]) > options_.guard_rearm_band)
-          slots_[k].armed = true;
+        if (slots_[k].arming != Arming::kArmed || slots_[k].warn_on_pass)
+          UpdateArming(k, s, g_work_[k]);
       g_a = g_work_;
     }
 
-    if (triggered_interval < 0) {
+    if (!triggered) {
       if (num_slots == 0) {
         context_->SetTime(t1);
         context_->SetContinuousStateVector(integrator_->state());
@@ -568,7 +912,7 @@ SimulatorStatus Simulator::AdvanceTo(double t_final_sec) {
         return Finish(MakeNonFiniteStatus("the state became non-finite"));
       RunPerStepUpdates();
       SampleLogsDense(t0, t1);
-      if (predicate_ && predicate_(*context_)) {
+      if (PredicateHolds()) {
         return Finish(SimulatorStatus(
             SimulatorStatus::Reason::kPredicateSatisfied, t1,
             internal::StrCat("Simulator::AdvanceTo(): the stop predicate held at t = ",
@@ -576,112 +920,7 @@ SimulatorStatus Simulator::AdvanceTo(double t_final_sec) {
       }
       continue;
     }
-
-    // Isolate each crossing in [a, b]; fire the earliest group.
-    std::vector<std::pair<double, int>> crossings;
-    const Eigen::VectorXd g_b = g_work_;
-    for (int k = 0; k < num_slots; ++k)
-      if (slots_[k].armed && IsTriggered(k, g_a[k], g_b[k]))
-        crossings.emplace_back(IsolateCrossing(k, a, b, g_a[k], g_b[k]), k);
-    double t_min = std::numeric_limits<double>::infinity();
-    for (const auto& c : crossings) t_min = std::min(t_min, c.first);
-    double t_event = t_min;
-    std::vector<int> firing;
-    for (const auto& c : crossings)
-      if (c.first <= t_min + options_.event_time_tolerance_sec) {
-        firing.push_back(c.second);
-        t_event = std::max(t_event, c.first);
-      }
-    std::sort(firing.begin(), firing.end());
-    SetContextToDense(t_event);
-    if (log_state_ || !port_logs_.empty()) {
-      SampleLogsDense(t0, t_event);
-      if (options_.log_period_sec <= 0.0) {
-        // SampleLogsDense() sampled t_event; that is the "before" sample.
-      }
-    }
-    bool stop = false;
-    std::string stop_name;
-    for (int k : firing) {
-      GuardSlot& slot = slots_[k];
-      EventRecord record;
-      record.time_sec = t_event;
-      record.state_before = context_->CopyContinuousStateVector();
-      ++slot.fired;
-      ++stats_.events;
-      const bool is_stop = (k == stop_slot_ && slot.fired >= stop_target_);
-      if (slot.guard != nullptr && !(is_stop && !stop_apply_reset_)) {
-        slot.guard->ApplyReset(&context_->GetMutableLeafContext(slot.leaf));
-      }
-      record.state_after = context_->CopyContinuousStateVector();
-      if (slot.guard != nullptr) {
-        record.guard_name = slot.guard->get_name();
-        record.system_path = slot.guard->get_system().GetPathName();
-      } else {
-        record.guard_name = slot.name;
-      }
-      if (options_.record_events) event_log_.Add(std::move(record));
-      recent_event_times_.push_back(t_event);
-      if (is_stop) {
-        stop = true;
-        stop_name = slot.name;
-      }
-    }
-    integrator_->Reset(t_event, context_->CopyContinuousStateVector());
-    EvaluateAllSlots(&g_prev_);
-    // A reset that lands on the far side (or on the surface) cannot re-trigger the guard;
-    // one that lands within the band on the pre-crossing side would fire it at once, so
-    // the guard waits until it has left the band.
-    for (int k : firing) {
-      const double g = g_prev_[k];
-      const bool pre_side = (g_a[k] > 0.0 && g > 0.0) || (g_a[k] < 0.0 && g < 0.0);
-      if (slots_[k].guard != nullptr && pre_side && std::abs(g) <= options_.guard_rearm_band)
-        slots_[k].armed = false;
-    }
-    RunPerStepUpdates();
-    if (log_state_ || !port_logs_.empty()) {
-      if (options_.log_period_sec <= 0.0) SampleLogs(t_event);
-      next_log_time_ = std::max(next_log_time_, t_event);
-    }
-    while (!recent_event_times_.empty() &&
-           recent_event_times_.front() < t_event - options_.zeno_window_sec)
-      recent_event_times_.pop_front();
-    // Events of one guard closer than a few time tolerances apart cannot be resolved.
-    bool unresolvable = false;
-    for (int k : firing) {
-      if (slots_[k].fired >= 2 && t_event - slots_[k].last_fired_time <
-                                      100.0 * options_.event_time_tolerance_sec)
-        unresolvable = true;
-      slots_[k].last_fired_time = t_event;
-    }
-    if (unresolvable ||
-        static_cast<int>(recent_event_times_.size()) >= options_.zeno_max_events) {
-      const GuardSlot& last = slots_[firing.back()];
-      return Finish(SimulatorStatus(
-          SimulatorStatus::Reason::kZeno, t_event,
-          internal::StrCat("Simulator::AdvanceTo(): Zeno run stopped: ",
-                           last.guard ? last.guard->GetDescription()
-                                      : "witness '" + last.name + "'",
-                           " and others fired ", recent_event_times_.size(), " events within ",
-                           FormatNumber(options_.zeno_window_sec), " s, ending at t = ",
-                           FormatNumber(t_event), " s; the logs up to that time are kept."),
-          last.guard ? last.guard->get_name() : last.name,
-          last.guard ? last.guard->get_system().GetPathName() : "",
-          static_cast<long long>(recent_event_times_.size())));
-    }
-    if (stop) {
-      return Finish(SimulatorStatus(
-          SimulatorStatus::Reason::kReachedGuard, t_event,
-          internal::StrCat("Simulator::AdvanceTo(): stopped at guard '", stop_name, "' at t = ",
-                           FormatNumber(t_event), " s."),
-          stop_name, "", slots_[stop_slot_].fired));
-    }
-    if (predicate_ && predicate_(*context_)) {
-      return Finish(SimulatorStatus(
-          SimulatorStatus::Reason::kPredicateSatisfied, t_event,
-          internal::StrCat("Simulator::AdvanceTo(): the stop predicate held at t = ",
-                           FormatNumber(t_event), " s.")));
-    }
+    if (auto stop = FireEarliestGroup(t0, a, b, g_a, g_work_)) return Finish(*stop);
   }
 }
 

@@ -11,23 +11,32 @@
 ///     of the dense output, so that a crossing and re-crossing inside one step is seen if
 ///     a sample falls between them (or limit the step with max_step_sec);
 ///  4. if guards crossed, isolates each crossing in its bracket with the Illinois method to
-///     within event_time_tolerance_sec, takes the earliest t*, fires every guard crossing
-///     within the tolerance of it (simultaneous; ordered as in guard.h), records each event
-///     (state before and after), restarts the integrator at t* and continues; the rest of
-///     the step is discarded;
+///     within event_time_tolerance_sec (or to the resolution of t, if coarser), forms the
+///     earliest group of simultaneous crossings at t* (see guard.h), fires the group in
+///     order, records each event (state before and after), restarts the integrator at t*
+///     and continues; the rest of the step is discarded;
 ///  5. otherwise commits the step, runs per-step updates, samples the logs, and checks the
 ///     stop predicate.
 /// The run stops at the end time, at the k-th crossing of a named guard (StopAtGuard), when
-/// a predicate holds, or with a failure status: Zeno (zeno_max_events events within
-/// zeno_window_sec), a non-finite state or derivative, a step size below its minimum, or
-/// too many steps. Logs keep everything recorded up to the stop.
+/// a predicate holds, or with a failure status: Zeno (zeno_max_events event instants within
+/// zeno_window_sec, or one guard firing twice too close to resolve), a non-finite state,
+/// derivative or guard value, a step size below its minimum, or too many steps. Logs keep
+/// everything recorded up to the stop.
+///
+/// Errors in user code. An exception thrown by a derivative, guard, reset, update or
+/// predicate leaves AdvanceTo() with its standard type kept and its message prefixed by the
+/// time and the system or guard (internal::RethrowWithContext); a derivative that resizes
+/// its output is a std::logic_error naming the system. The context is then at the failing
+/// evaluation; the logs keep what was recorded before it.
 ///
 /// Guard semantics (direction, re-arming, simultaneity) are defined in guard.h.
 /// Units: SI (seconds).
 
 #include <deque>
 #include <functional>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -43,6 +52,13 @@
 
 namespace poincare {
 
+/// A note about a run that is not a failure (Simulator::get_warnings()).
+struct SimulatorWarning {
+  double time_sec{};     ///< When it happened [s].
+  std::string guard;     ///< The guard slot's name ("system_path/guard").
+  std::string message;   ///< What happened and what to do about it.
+};
+
 /// Simulator settings. The defaults reproduce the seeds' results.
 struct SimulatorOptions {
   IntegrationScheme scheme = IntegrationScheme::kDormandPrince;
@@ -55,8 +71,9 @@ struct SimulatorOptions {
   /// After its reset, a guard left on its pre-crossing side with |g| <= guard_rearm_band
   /// (in the guard's units) is disarmed until |g| exceeds the band.
   double guard_rearm_band = 1e-10;
-  /// A Zeno or chattering run: zeno_max_events events within zeno_window_sec [s], or two
-  /// firings of one guard less than 100 event time tolerances apart.
+  /// A Zeno or chattering run: zeno_max_events event instants within zeno_window_sec [s]
+  /// (guards firing together at one instant count once), or two firings of one guard less
+  /// than 100 event time tolerances apart.
   int zeno_max_events = 10;
   double zeno_window_sec = 1e-5;
   /// Stop with kMaxStepsExceeded after this many integration steps in one AdvanceTo().
@@ -106,7 +123,9 @@ class Simulator {
 
   /// Stops the run when the guard `guard` (its own name if unique, or "system_path/guard")
   /// has fired `count` more times. With apply_reset = false the context is left at the
-  /// crossing, before the reset.
+  /// crossing, before the reset; the next AdvanceTo() applies the withheld reset first and
+  /// goes on as if it had not stopped, unless the context was changed through
+  /// get_mutable_context() in between (then the caller has taken over the state).
   /// @throws std::exception if no guard or witness matches; the message lists them.
   void StopAtGuard(std::string_view guard, int count = 1, bool apply_reset = true);
   /// Stops the run, after any accepted step or event, when `predicate(context)` is true.
@@ -116,9 +135,10 @@ class Simulator {
   void ClearStopConditions();
 
   /// Adds a witness: a guard without reset on the root context, detected and isolated like
-  /// any guard (a Poincaré section, a crossing to count). Returns its slot index.
+  /// any guard (a Poincaré section, a crossing to count). `options` as for a guard
+  /// (GuardOptions). Returns its slot index.
   int AddWitness(std::string name, CrossingDirection direction,
-                 std::function<double(const Context&)> function);
+                 std::function<double(const Context&)> function, GuardOptions options = {});
 
   /// Records the whole continuous state (columns named "system_path/state_name").
   void EnableStateLogging();
@@ -128,6 +148,11 @@ class Simulator {
   const SignalLog& get_state_log() const { return state_log_; }
   const SignalLog& get_signal_log(int index) const { return port_logs_.at(index).log; }
   const EventLog& get_event_log() const { return event_log_; }
+  /// Things a run did that may not be what was meant, though they follow the documented
+  /// rules: a guard with a reset that passed through its surface without firing because it
+  /// started on it, or because its own reset left the state inside the re-arm band.
+  const std::vector<SimulatorWarning>& get_warnings() const { return warnings_; }
+  /// Clears the logs, the event log and the warnings.
   void ClearLogs();
 
   /// Index of a guard or witness slot by name; -1 if none matches.
@@ -144,19 +169,37 @@ class Simulator {
     long long guard_evaluations = 0;
     long long events = 0;
     long long discrete_updates = 0;
+    /// Events whose crossing could not be isolated to event_time_tolerance_sec because the
+    /// spacing of doubles near t is coarser (t > about 4e3 s at 1e-12 s): isolated to
+    /// the resolution of t instead (EventRecord::isolation_width_sec says how well).
+    long long events_at_time_resolution = 0;
   };
   Statistics get_statistics() const;
 
  private:
+  // Whether a guard can fire (guard.h): armed; held just after it fired, until the first
+  // sample after hold_until (so that its own isolation margin cannot count as a crossing
+  // back); or disarmed inside the re-arm band, until |g| > guard_rearm_band.
+  enum class Arming { kArmed, kHeld, kInBand };
   struct GuardSlot {
     const Guard* guard = nullptr;  // null for a witness
     int leaf = -1;
     std::string name;  // "system_path/guard" or the witness's name
     CrossingDirection direction = CrossingDirection::kBoth;
     std::function<double(const Context&)> witness;
-    bool armed = true;
+    double max_sampling_interval = std::numeric_limits<double>::infinity();
+    Arming arming = Arming::kArmed;
+    double hold_until = 0.0;
+    // Warn if the guard leaves its surface (or the band) to its far side without firing.
+    bool warn_on_pass = false;
     long long fired = 0;
-    double last_fired_time = -1e300;
+    double last_fired_time = -std::numeric_limits<double>::infinity();
+  };
+  // One isolated crossing: its bracket's far end and width.
+  struct Crossing {
+    int slot;
+    double time;
+    double width;
   };
   struct UpdateSlot {
     int leaf;
@@ -176,7 +219,18 @@ class Simulator {
   void EvaluateAllSlots(Eigen::VectorXd* values);
   bool IsTriggered(int k, double before, double after) const;
   void SetContextToDense(double t);
-  double IsolateCrossing(int k, double a, double b, double ga, double gb);
+  Crossing IsolateCrossing(int k, double a, double b, double ga, double gb);
+  bool IsFarSide(int k, double g) const;
+  bool PredicateHolds();
+  std::string DescribeSlot(int k) const;
+  std::optional<SimulatorStatus> CheckGuardValues(const Eigen::VectorXd& values);
+  void RearmAfterEvent(const std::vector<Crossing>& group, const Eigen::VectorXd& g_before,
+                       double t_event);
+  void UpdateArming(int k, double t, double g);
+  void ApplyWithheldReset();
+  std::optional<SimulatorStatus> FireEarliestGroup(double t0, double a, double b,
+                                                   const Eigen::VectorXd& g_a,
+                                                   const Eigen::VectorXd& g_b);
   bool ApplyDueDiscreteUpdates(double t);
   double NextUpdateTime() const;
   void RunPerStepUpdates();
@@ -185,6 +239,7 @@ class Simulator {
   std::string DescribeStateElement(int i) const;
   SimulatorStatus Finish(SimulatorStatus status);
   SimulatorStatus MakeNonFiniteStatus(const char* what);
+  SimulatorStatus MakeStepTooSmallStatus();
 
   const System* system_;
   std::unique_ptr<Context> context_;
@@ -200,6 +255,10 @@ class Simulator {
   int stop_slot_ = -1;
   long long stop_target_ = 0;
   bool stop_apply_reset_ = true;
+  // The guard slot whose reset a stop withheld (apply_reset = false), applied on resume.
+  int withheld_reset_slot_ = -1;
+  double withheld_pre_value_ = 0.0;  // its guard's value before that crossing
+  double start_state_size_ = 0.0;    // max |x_i| when AdvanceTo() was called
   std::function<bool(const Context&)> predicate_;
   // Zeno detection.
   std::deque<double> recent_event_times_;
@@ -210,6 +269,8 @@ class Simulator {
   std::vector<PortLog> port_logs_;
   double next_log_time_ = 0.0;
   EventLog event_log_;
+  std::vector<SimulatorWarning> warnings_;
+  double min_sampling_interval_ = std::numeric_limits<double>::infinity();
   SimulatorStatus last_status_;
   Statistics stats_;
   long long base_steps_ = 0, base_rejected_ = 0, base_f_evals_ = 0;

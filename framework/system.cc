@@ -95,8 +95,17 @@ void System::CalcTimeDerivatives(const Context& context, Eigen::VectorXd* deriva
   ValidateContext(context, "System::CalcTimeDerivatives()");
   POINCARE_THROW_UNLESS(derivatives != nullptr,
                         "System::CalcTimeDerivatives(): derivatives is null.");
-  if (derivatives->size() != num_continuous_states()) derivatives->resize(num_continuous_states());
+  const int n = num_continuous_states();
+  if (derivatives->size() != n) derivatives->resize(n);
   DispatchCalcTimeDerivatives(context, derivatives);
+  if (derivatives->size() != n) {
+    const auto written = derivatives->size();
+    derivatives->resize(n);
+    internal::ThrowLogicError(internal::StrCat(
+        "System::CalcTimeDerivatives(): system '", GetPathName(),
+        "' resized its derivative vector to ", written, "; it has ", n,
+        " continuous states. Write the elements; do not resize."));
+  }
 }
 
 bool System::HasAnyDirectFeedthrough() const {

@@ -55,7 +55,8 @@ GuardResetWrapper::GuardResetWrapper(std::unique_ptr<LeafSystem> wrapped,
   for (GuardSpec& g : guards) {
     POINCARE_THROW_UNLESS(static_cast<bool>(g.function), function, ": guard '", g.name,
                           "' added to system '", name, "' has no function.");
-    DeclareGuard(std::move(g.name), g.direction, std::move(g.function), std::move(g.reset));
+    DeclareGuard(std::move(g.name), g.direction, std::move(g.function), std::move(g.reset),
+                 g.options);
   }
 }
 

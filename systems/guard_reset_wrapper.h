@@ -59,6 +59,7 @@ class GuardResetWrapper final : public LeafSystem {
     CrossingDirection direction = CrossingDirection::kBoth;
     Guard::Function function;
     Guard::Reset reset;  ///< Optional; null makes a witness.
+    GuardOptions options{};
   };
 
   /// @throws std::exception if `wrapped` is null, has discrete or abstract state, guards,

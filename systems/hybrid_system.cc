@@ -120,7 +120,7 @@ int HybridSystem::DeclareMode(std::string name, ModeFlow flow) {
 
 const HybridSystem::Transition& HybridSystem::DeclareTransition(
     std::string name, std::string_view from, std::string_view to, CrossingDirection direction,
-    Guard::Function guard, Guard::Reset reset) {
+    Guard::Function guard, Guard::Reset reset, GuardOptions options) {
   POINCARE_THROW_UNLESS(static_cast<bool>(guard), "HybridSystem::DeclareTransition(): transition '",
                         name, "' of system '", GetPathName(), "' has no guard function.");
   const int q_from = GetModeIndex(from);
@@ -135,7 +135,7 @@ const HybridSystem::Transition& HybridSystem::DeclareTransition(
     if (reset) reset(c);
     c->GetMutableDiscreteState(0)[0] = q_to;
   };
-  const Guard& declared = DeclareGuard(name, direction, std::move(gated), std::move(switching));
+  const Guard& declared = DeclareGuard(name, direction, std::move(gated), std::move(switching), options);
   transitions_.push_back({std::move(name), q_from, q_to, direction, &declared, has_reset});
   return transitions_.back();
 }

@@ -106,11 +106,12 @@ class HybridSystem : public LeafSystem {
   int DeclareMode(std::string name, ModeFlow flow);
   /// Declares a transition `name` from mode `from` to mode `to`, fired when `guard`
   /// crosses zero in `direction` while the mode is `from`. `reset` (optional) changes the
-  /// state before the mode becomes `to`.
+  /// state before the mode becomes `to`. `options` as LeafSystem::DeclareGuard().
   /// @throws std::exception if a mode is unknown or the name is taken.
   const Transition& DeclareTransition(std::string name, std::string_view from,
                                       std::string_view to, CrossingDirection direction,
-                                      Guard::Function guard, Guard::Reset reset = {});
+                                      Guard::Function guard, Guard::Reset reset = {},
+                                      GuardOptions options = {});
 
   /// The leaf context of this system inside `context` (itself, or found in a diagram).
   /// @throws std::exception naming `function` if `context` contains no context of it.

@@ -89,6 +89,25 @@ TEST(GuardResetWrapperTest, WrappedFreeFallBouncesAtClosedFormTimes) {
   for (int k = 0; k < 5; ++k) EXPECT_NEAR(impacts[k].time_sec, t1 * (2 * k + 1), 1e-10);
 }
 
+TEST(GuardResetWrapperTest, DefaultDirectionGuardWithABounceFiresOncePerImpact) {
+  // GuardSpec's direction defaults to kBoth; the bounce reverses the motion at the surface.
+  auto ball = std::make_unique<GuardResetWrapper>(
+      std::make_unique<FreeFall>(),
+      std::vector<GuardResetWrapper::GuardSpec>{
+          {.name = "floor",
+           .function = [](const LeafContext& c) { return c.get_continuous_state()[0]; },
+           .reset = [](LeafContext* c) { c->GetMutableContinuousState()[1] *= -0.9; }}});
+  Simulator simulator(*ball, TightOptions());
+  ASSERT_TRUE(simulator.AdvanceTo(2.0).succeeded());
+  // From rest at 1 m, e = 0.9: impacts at t1, t1 (1 + 2e), t1 (1 + 2e + 2e^2), t1 = sqrt(2/g).
+  const double t1 = std::sqrt(2.0 / 9.81);
+  const auto impacts = simulator.get_event_log().Filter("floor");
+  ASSERT_EQ(impacts.size(), 3u);
+  EXPECT_NEAR(impacts[0].time_sec, t1, 1e-10);
+  EXPECT_NEAR(impacts[1].time_sec, t1 * 2.8, 1e-10);
+  EXPECT_NEAR(impacts[2].time_sec, t1 * 4.42, 1e-10);
+}
+
 TEST(GuardResetWrapperTest, ResetChangesTheWrappedState) {
   auto ball = MakeBouncingBall(0.5);
   Simulator simulator(*ball, TightOptions());

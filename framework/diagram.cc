@@ -150,24 +150,25 @@ void Diagram::DispatchCalcTimeDerivatives(const Context& context,
                                           Eigen::VectorXd* derivatives) const {
   const auto& diagram_context = static_cast<const DiagramContext&>(context);
   std::vector<Eigen::VectorXd>& scratch = diagram_context.derivative_scratch();
-  for (int k = 0; k < static_cast<int>(leaves_.size()); ++k) {
-    const int n = leaves_[k]->num_continuous_states();
-    if (n == 0) continue;
-    try {
+  int k = 0;
+  try {  // one handler for the loop: a handler per leaf costs inlining in the hot path
+    for (; k < static_cast<int>(leaves_.size()); ++k) {
+      const int n = leaves_[k]->num_continuous_states();
+      if (n == 0) continue;
       leaves_[k]->DoCalcTimeDerivatives(context.get_leaf_context(k), &scratch[k]);
-    } catch (...) {
-      internal::RethrowWithContext(internal::StrCat(
-          "the time derivatives of system '", leaves_[k]->GetPathName(), "'"));
+      if (scratch[k].size() != n) {
+        const auto written = scratch[k].size();
+        scratch[k].resize(n);
+        internal::ThrowLogicError(internal::StrCat(
+            "LeafSystem::DoCalcTimeDerivatives(): system '", leaves_[k]->GetPathName(),
+            "' resized its derivative vector to ", written, "; it has ", n,
+            " continuous states. Write the elements; do not resize."));
+      }
+      derivatives->segment(leaf_xc_offsets_[k], n) = scratch[k];
     }
-    if (scratch[k].size() != n) {
-      const auto written = scratch[k].size();
-      scratch[k].resize(n);
-      internal::ThrowLogicError(internal::StrCat(
-          "LeafSystem::DoCalcTimeDerivatives(): system '", leaves_[k]->GetPathName(),
-          "' resized its derivative vector to ", written, "; it has ", n,
-          " continuous states. Write the elements; do not resize."));
-    }
-    derivatives->segment(leaf_xc_offsets_[k], n) = scratch[k];
+  } catch (...) {
+    internal::RethrowWithContext(internal::StrCat(
+        "the time derivatives of system '", leaves_[k]->GetPathName(), "'"));
   }
 }
 

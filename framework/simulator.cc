@@ -229,19 +229,28 @@ Simulator::Statistics Simulator::get_statistics() const {
 double Simulator::EvaluateSlot(int k) {
   ++stats_.guard_evaluations;
   const GuardSlot& slot = slots_[k];
-  try {
-    if (slot.guard != nullptr)
-      return slot.guard->Evaluate(context_->get_leaf_context(slot.leaf));
-    return slot.witness(*context_);
-  } catch (...) {
-    internal::RethrowWithContext(internal::StrCat("Simulator::AdvanceTo(): at t = ",
-                                                  FormatNumber(context_->get_time()), " s, ",
-                                                  DescribeSlot(k)));
+  // An exception leaves through AdvanceTo(), which names this slot (no handler here: one
+  // in the hot path costs more than the evaluation's bookkeeping).
+  // Every other call into user code sets it to -1 first.
+  evaluating_slot_ = k;
+  return slot.guard != nullptr ? slot.guard->Evaluate(context_->get_leaf_context(slot.leaf))
+                               : slot.witness(*context_);
+}
+
+bool Simulator::EvaluateAllSlots(Eigen::VectorXd* values) {
+  values->resize(static_cast<int>(slots_.size()));
+  double zero_if_finite = 0.0;  // g - g is 0 for a finite g and NaN otherwise
+  for (int k = 0; k < static_cast<int>(slots_.size()); ++k) {
+    const double g = EvaluateSlot(k);
+    zero_if_finite += g - g;
+    (*values)[k] = g;
   }
+  return zero_if_finite == 0.0;
 }
 
 bool Simulator::PredicateHolds() {
   if (!predicate_) return false;
+  evaluating_slot_ = -1;
   try {
     return predicate_(*context_);
   } catch (...) {
@@ -285,10 +294,6 @@ std::optional<SimulatorStatus> Simulator::CheckGuardValues(const Eigen::VectorXd
   return std::nullopt;
 }
 
-void Simulator::EvaluateAllSlots(Eigen::VectorXd* values) {
-  values->resize(static_cast<int>(slots_.size()));
-  for (int k = 0; k < static_cast<int>(slots_.size()); ++k) (*values)[k] = EvaluateSlot(k);
-}
 
 bool Simulator::IsTriggered(int k, double before, double after) const {
   const bool falling = before > 0.0 && after <= 0.0;
@@ -319,6 +324,7 @@ void Simulator::Initialize() {
   OdeFunction f = [this](double t, const Eigen::VectorXd& x, Eigen::VectorXd* xdot) {
     context_->SetTime(t);
     context_->SetContinuousStateVector(x);
+    evaluating_slot_ = -1;
     try {
       system_->CalcTimeDerivatives(*context_, xdot);
     } catch (...) {
@@ -329,8 +335,10 @@ void Simulator::Initialize() {
   integrator_ = Integrator::Make(options_.scheme, std::move(f), options_.integrator);
   const double t0 = context_->get_time();
   integrator_->Reset(t0, context_->CopyContinuousStateVector());
+  // (Update times are offset + k period, which can round a little past the time reached.)
   for (UpdateSlot& u : updates_)
-    if (u.last_applied_time > t0) u.last_applied_time = -1e300;
+    if (u.last_applied_time > t0 + 1e-12 * std::max(1.0, std::abs(t0)))
+      u.last_applied_time = -1e300;
   std::vector<const LeafSystem*> leaves;
   system_->GetLeafSystems(&leaves);
   for (UpdateSlot& u : updates_) {
@@ -360,6 +368,7 @@ void Simulator::Initialize() {
     // pre-crossing side (guard.h); if it leaves to the far side, say so.
     slot.warn_on_pass = g_prev_[k] == 0.0 && slot.guard != nullptr && slot.guard->has_reset();
   }
+  CountWaitingSlots();
   recent_event_times_.clear();
   next_log_time_ = t0;
   needs_initialize_ = false;
@@ -382,6 +391,7 @@ bool Simulator::ApplyDueDiscreteUpdates(double t) {
     if (u.next_time > t + slack) continue;
     const LeafContext& leaf = context_->get_leaf_context(u.leaf);
     std::vector<Eigen::VectorXd> next = leaf.get_discrete_state_groups();
+    evaluating_slot_ = -1;
     try {
       leaves[u.leaf]->periodic_discrete_updates()[u.index].update(leaf, &next);
     } catch (...) {
@@ -408,6 +418,7 @@ void Simulator::RunPerStepUpdates() {
   for (int k = 0; k < context_->num_leaf_contexts(); ++k) {
     LeafContext& leaf = context_->GetMutableLeafContext(k);
     for (const auto& update : leaf.get_leaf_system().per_step_updates()) {
+      evaluating_slot_ = -1;
       try {
         update(&leaf);
       } catch (...) {
@@ -420,6 +431,7 @@ void Simulator::RunPerStepUpdates() {
 }
 
 void Simulator::SampleLogs(double t) {
+  evaluating_slot_ = -1;
   if (log_state_) state_log_.Add(t, context_->CopyContinuousStateVector());
   for (auto& p : port_logs_) p.log.Add(t, p.port->Eval(*p.context));
 }
@@ -467,6 +479,7 @@ std::string Simulator::DescribeStateElement(int i) const {
 }
 
 SimulatorStatus Simulator::MakeNonFiniteStatus(const char* what) {
+  evaluating_slot_ = -1;
   const Eigen::VectorXd x = context_->CopyContinuousStateVector();
   Eigen::VectorXd xdot(x.size());
   std::string where;
@@ -532,6 +545,7 @@ SimulatorStatus Simulator::MakeStepTooSmallStatus() {
 }
 
 SimulatorStatus Simulator::Finish(SimulatorStatus status) {
+  evaluating_slot_ = -1;
   // A run that stops early ends its periodic logs with the state where it stopped, so the
   // log always reaches the end of what was computed (a run that reaches its end time
   // keeps the period: the next AdvanceTo() continues it). A non-finite state is not
@@ -640,6 +654,13 @@ void Simulator::RearmAfterEvent(const std::vector<Crossing>& group,
       slot.hold_until = t_event + 4.0 * std::max(tol, c.width);
     }
   }
+  CountWaitingSlots();
+}
+
+void Simulator::CountWaitingSlots() {
+  num_waiting_ = 0;
+  for (const GuardSlot& slot : slots_)
+    if (slot.arming != Arming::kArmed || slot.warn_on_pass) ++num_waiting_;
 }
 
 void Simulator::ApplyWithheldReset() {
@@ -647,6 +668,7 @@ void Simulator::ApplyWithheldReset() {
   withheld_reset_slot_ = -1;
   GuardSlot& slot = slots_[k];
   const double t = context_->get_time();
+  evaluating_slot_ = -1;
   try {
     slot.guard->ApplyReset(&context_->GetMutableLeafContext(slot.leaf));
   } catch (...) {
@@ -720,6 +742,7 @@ std::optional<SimulatorStatus> Simulator::FireEarliestGroup(double t0, double a,
         }
       } else {
         const int n = context_->get_leaf_context(slot.leaf).num_continuous_states();
+        evaluating_slot_ = -1;
         try {
           slot.guard->ApplyReset(&context_->GetMutableLeafContext(slot.leaf));
         } catch (...) {
@@ -748,8 +771,7 @@ std::optional<SimulatorStatus> Simulator::FireEarliestGroup(double t0, double a,
     }
   }
   integrator_->Reset(t_event, context_->CopyContinuousStateVector());
-  EvaluateAllSlots(&g_prev_);
-  if (auto failure = CheckGuardValues(g_prev_)) return failure;
+  if (!EvaluateAllSlots(&g_prev_)) return CheckGuardValues(g_prev_);
   RearmAfterEvent(group, g_a, t_event);
   RunPerStepUpdates();
   if (log_state_ || !port_logs_.empty()) {
@@ -814,6 +836,20 @@ std::optional<SimulatorStatus> Simulator::FireEarliestGroup(double t0, double a,
 }
 
 SimulatorStatus Simulator::AdvanceTo(double t_final_sec) {
+  evaluating_slot_ = -1;
+  try {
+    return AdvanceToWithoutContext(t_final_sec);
+  } catch (...) {
+    if (evaluating_slot_ < 0) throw;  // not from a guard: already said where
+    const int k = evaluating_slot_;
+    evaluating_slot_ = -1;
+    internal::RethrowWithContext(internal::StrCat("Simulator::AdvanceTo(): at t = ",
+                                                  FormatNumber(context_->get_time()), " s, ",
+                                                  DescribeSlot(k)));
+  }
+}
+
+SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
   POINCARE_THROW_UNLESS(std::isfinite(t_final_sec), "Simulator::AdvanceTo(): the end time must "
                         "be finite; it is ", t_final_sec, ".");
   if (needs_initialize_) Initialize();
@@ -839,8 +875,7 @@ SimulatorStatus Simulator::AdvanceTo(double t_final_sec) {
     if (NextUpdateTime() <= t + 1e-12 * std::max(1.0, std::abs(t))) {
       ApplyDueDiscreteUpdates(t);
       integrator_->Reset(t, context_->CopyContinuousStateVector());
-      EvaluateAllSlots(&g_prev_);
-      if (auto failure = CheckGuardValues(g_prev_)) return Finish(*failure);
+      if (!EvaluateAllSlots(&g_prev_)) return Finish(*CheckGuardValues(g_prev_));
       RunPerStepUpdates();
       continue;
     }
@@ -887,8 +922,7 @@ SimulatorStatus Simulator::AdvanceTo(double t_final_sec) {
       } else {
         SetContextToDense(s);
       }
-      EvaluateAllSlots(&g_work_);
-      if (auto failure = CheckGuardValues(g_work_)) return Finish(*failure);
+      if (!EvaluateAllSlots(&g_work_)) return Finish(*CheckGuardValues(g_work_));
       for (int k = 0; k < num_slots && !triggered; ++k)
         triggered = slots_[k].arming == Arming::kArmed && IsTriggered(k, g_a[k], g_work_[k]);
       if (triggered) {
@@ -896,9 +930,12 @@ SimulatorStatus Simulator::AdvanceTo(double t_final_sec) {
         b = s;
         break;
       }
-      for (int k = 0; k < num_slots; ++k)
-        if (slots_[k].arming != Arming::kArmed || slots_[k].warn_on_pass)
-          UpdateArming(k, s, g_work_[k]);
+      if (num_waiting_ > 0) {
+        for (int k = 0; k < num_slots; ++k)
+          if (slots_[k].arming != Arming::kArmed || slots_[k].warn_on_pass)
+            UpdateArming(k, s, g_work_[k]);
+        CountWaitingSlots();
+      }
       g_a = g_work_;
     }
 

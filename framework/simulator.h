@@ -216,7 +216,10 @@ class Simulator {
 
   void BuildSlots();
   double EvaluateSlot(int k);
-  void EvaluateAllSlots(Eigen::VectorXd* values);
+  SimulatorStatus AdvanceToWithoutContext(double t_final_sec);
+  // Returns false if a value is not finite (then CheckGuardValues() says which).
+  bool EvaluateAllSlots(Eigen::VectorXd* values);
+  void CountWaitingSlots();
   bool IsTriggered(int k, double before, double after) const;
   void SetContextToDense(double t);
   Crossing IsolateCrossing(int k, double a, double b, double ga, double gb);
@@ -247,6 +250,8 @@ class Simulator {
   std::unique_ptr<Integrator> integrator_;
   bool needs_initialize_ = true;
   std::vector<GuardSlot> slots_;
+  int num_waiting_ = 0;
+  int evaluating_slot_ = -1;  // the guard being evaluated, for an exception's message  // slots held, in the band, or to watch for a pass
   int num_system_slots_ = 0;
   std::vector<UpdateSlot> updates_;
   Eigen::VectorXd g_prev_, g_work_;

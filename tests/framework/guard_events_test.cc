@@ -444,6 +444,36 @@ TEST(GuardEventTest, AnExceptionFromADerivativeNamesTheSystemAndTimeAndKeepsItsT
   }
 }
 
+TEST(GuardEventTest, AnExceptionFromAGuardFunctionNamesTheGuardAndTime) {
+  class Broken final : public LeafSystem {
+   public:
+    Broken() {
+      DeclareContinuousState(Eigen::Vector2d(1.0, 0.0), {"x", "v"});
+      DeclareGuard("floor", CrossingDirection::kFalling, [](const LeafContext& c) -> double {
+        if (c.get_time() > 0.1) throw std::out_of_range("terrain map ends");
+        return c.get_continuous_state()[0];
+      });
+    }
+
+   private:
+    void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+      (*xdot)[0] = c.get_continuous_state()[1];
+      (*xdot)[1] = -kGravity;
+    }
+  };
+  Broken ball;
+  Simulator simulator(ball, TightOptions());
+  try {
+    simulator.AdvanceTo(1.0);
+    FAIL() << "no exception";
+  } catch (const std::out_of_range& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("s, guard 'floor' of system"), std::string::npos) << what;
+    EXPECT_NE(what.find("Simulator::AdvanceTo(): at t = 0."), std::string::npos) << what;
+    EXPECT_NE(what.find("terrain map ends"), std::string::npos) << what;
+  }
+}
+
 // x' = -x, but the derivative is written with the wrong size.
 class Resizing final : public LeafSystem {
  public:

@@ -92,7 +92,9 @@ TEST(SimulatorEventTest, InelasticBallStopsAsZenoBeforeAccumulationWithLogIntact
   EXPECT_LT(status.time_sec(), t_accumulation);
   EXPECT_GT(status.time_sec(), t_accumulation - 1e-3);
   EXPECT_EQ(status.guard_name(), "floor");
-  EXPECT_THAT(status.FormatMessage(), ::testing::HasSubstr("Zeno run stopped: guard 'floor'"));
+  EXPECT_THAT(status.FormatMessage(), ::testing::HasSubstr("Zeno run stopped at t = "));
+  EXPECT_THAT(status.FormatMessage(), ::testing::HasSubstr("event instants (the last at guard "
+                                                           "'floor'"));
   const EventLog& log = simulator.get_event_log();
   ASSERT_GE(log.size(), 10);  // zeno_max_events by default
   for (int k = 1; k < log.size(); ++k) EXPECT_GT(log[k].time_sec, log[k - 1].time_sec);

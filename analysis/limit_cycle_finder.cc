@@ -30,6 +30,10 @@ const char* to_string(LimitCycleTermination termination) {
       return "FAILURE";
     case LimitCycleTermination::kUnstable:
       return "UNSTABLE";
+    case LimitCycleTermination::kStateDoesNotReturn:
+      return "STATE_DOES_NOT_RETURN";
+    case LimitCycleTermination::kNotSmooth:
+      return "NOT_SMOOTH";
     case LimitCycleTermination::kInvalidOptions:
       return "INVALID_OPTIONS";
   }
@@ -72,6 +76,9 @@ bool LimitCycleFinderOptions::IsValid(std::string* why) const {
   if (!(residual_tolerance > 0.0))
     return fail(internal::StrCat("residual_tolerance must be > 0; it is ", residual_tolerance,
                                  "."));
+  if (!(state_tolerance_factor >= 1.0) || !std::isfinite(state_tolerance_factor))
+    return fail(internal::StrCat("state_tolerance_factor must be >= 1 and finite; it is ",
+                                 state_tolerance_factor, "."));
   if (max_iterations < 1)
     return fail(internal::StrCat("max_iterations must be >= 1; it is ", max_iterations, "."));
   if (!(step_tolerance >= 0.0))
@@ -140,50 +147,47 @@ struct Leg {
   // Caches of the last evaluations (Ceres evaluates a candidate, then its Jacobian there).
   std::mutex mutex;
   Eigen::VectorXd cached_point;
-  Eigen::VectorXd cached_image;
-  double cached_time = -1.0;
+  std::shared_ptr<const ReturnMapResult> cached_result;
   Eigen::VectorXd cached_jacobian_point;
-  Eigen::MatrixXd cached_jacobian;
+  ReturnMapJacobian cached_jacobian;
 };
 
 struct Shared {
   std::atomic<int> simulations{0};
   std::mutex mutex;
   std::string last_failure;
+  std::string first_event_change;
   int failures = 0;
   int evaluations = 0;
 };
 
-// P_i(xi) with caching. Returns false (and records why) on failure.
-bool EvaluateLeg(Leg* leg, Shared* shared, const Eigen::VectorXd& xi, Eigen::VectorXd* image,
-                 double* time) {
+// P_i(xi) with caching. Returns null (and records why) on failure.
+std::shared_ptr<const ReturnMapResult> EvaluateLeg(Leg* leg, Shared* shared,
+                                                   const Eigen::VectorXd& xi) {
   {
     std::lock_guard<std::mutex> lock(leg->mutex);
-    if (leg->cached_point.size() == xi.size() && leg->cached_point == xi) {
-      *image = leg->cached_image;
-      *time = leg->cached_time;
-      return true;
-    }
+    if (leg->cached_point.size() == xi.size() && leg->cached_point == xi) return leg->cached_result;
   }
-  const ReturnMapResult r = leg->map->Calc(*leg->template_context, xi);
+  auto r = std::make_shared<ReturnMapResult>(leg->map->Calc(*leg->template_context, xi));
   ++shared->simulations;
-  if (!r.succeeded()) {
+  if (!r->succeeded()) {
     std::lock_guard<std::mutex> lock(shared->mutex);
-    shared->last_failure = r.message;
+    shared->last_failure = r->message;
     ++shared->failures;
-    return false;
+    return nullptr;
   }
   std::lock_guard<std::mutex> lock(leg->mutex);
   leg->cached_point = xi;
-  leg->cached_image = r.point;
-  leg->cached_time = r.return_time_sec;
-  *image = r.point;
-  *time = r.return_time_sec;
-  return true;
+  leg->cached_result = r;
+  return r;
 }
 
+// dP_i/dxi at xi, whose run is `nominal`, with caching. At trial points (require_same_events
+// false in `options`) an event change is recorded and the Jacobian used anyway: it only
+// steers the iterations. Returns false (and records why) on failure.
 bool JacobianOfLeg(Leg* leg, Shared* shared, const ReturnMapJacobianOptions& options,
-                   const Eigen::VectorXd& xi, double time, Eigen::MatrixXd* jacobian) {
+                   const Eigen::VectorXd& xi, const ReturnMapResult& nominal,
+                   ReturnMapJacobian* jacobian) {
   {
     std::lock_guard<std::mutex> lock(leg->mutex);
     if (leg->cached_jacobian_point.size() == xi.size() && leg->cached_jacobian_point == xi) {
@@ -191,19 +195,23 @@ bool JacobianOfLeg(Leg* leg, Shared* shared, const ReturnMapJacobianOptions& opt
       return true;
     }
   }
+  ReturnMapJacobianOptions lenient = options;
+  lenient.require_same_events = false;
   const ReturnMapJacobian j =
-      CalcReturnMapJacobian(*leg->map, *leg->template_context, xi, options, time);
+      CalcReturnMapJacobian(*leg->map, *leg->template_context, xi, lenient, &nominal);
   shared->simulations += j.num_simulations;
+  std::lock_guard<std::mutex> lock(shared->mutex);
   if (!j.succeeded) {
-    std::lock_guard<std::mutex> lock(shared->mutex);
     shared->last_failure = j.message;
     ++shared->failures;
     return false;
   }
-  std::lock_guard<std::mutex> lock(leg->mutex);
+  if (!j.event_change.empty() && shared->first_event_change.empty())
+    shared->first_event_change = j.event_change;
+  std::lock_guard<std::mutex> leg_lock(leg->mutex);
   leg->cached_jacobian_point = xi;
-  leg->cached_jacobian = j.jacobian;
-  *jacobian = j.jacobian;
+  leg->cached_jacobian = j;
+  *jacobian = j;
   return true;
 }
 
@@ -224,14 +232,14 @@ class LegCost final : public ceres::CostFunction {
     const Eigen::VectorXd xi = Eigen::Map<const Eigen::VectorXd>(parameters[0], n_from);
     const Eigen::VectorXd next =
         Eigen::Map<const Eigen::VectorXd>(single_ ? parameters[0] : parameters[1], n_to);
-    Eigen::VectorXd image;
-    double time = -1.0;
-    if (!EvaluateLeg(leg_, shared_, xi, &image, &time)) return false;
-    Eigen::Map<Eigen::VectorXd>(residuals, n_to) = leg_->map->to_chart().Difference(image, next);
+    const std::shared_ptr<const ReturnMapResult> run = EvaluateLeg(leg_, shared_, xi);
+    if (run == nullptr) return false;
+    Eigen::Map<Eigen::VectorXd>(residuals, n_to) = leg_->map->to_chart().Difference(run->point, next);
     if (jacobians == nullptr) return true;
     if (jacobians[0] != nullptr) {
-      Eigen::MatrixXd J;
-      if (!JacobianOfLeg(leg_, shared_, options_, xi, time, &J)) return false;
+      ReturnMapJacobian jacobian;
+      if (!JacobianOfLeg(leg_, shared_, options_, xi, *run, &jacobian)) return false;
+      Eigen::MatrixXd J = jacobian.jacobian;
       if (single_) J -= Eigen::MatrixXd::Identity(n_to, n_from);
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
           jacobians[0], n_to, n_from) = J;
@@ -261,16 +269,6 @@ class StopWhenConverged final : public ceres::IterationCallback {
  private:
   double tolerance_;
 };
-
-bool GuardHasReset(const System& system, const EventRecord& record) {
-  if (record.system_path.empty()) return false;
-  std::vector<const LeafSystem*> leaves;
-  system.GetLeafSystems(&leaves);
-  for (const LeafSystem* leaf : leaves)
-    if (leaf->GetPathName() == record.system_path && leaf->HasGuard(record.guard_name))
-      return leaf->GetGuard(record.guard_name).has_reset();
-  return true;
-}
 
 void WrapPeriodic(const SectionChart& chart, Eigen::VectorXd* point) {
   for (int i = 0; i < chart.size(); ++i) {
@@ -342,6 +340,13 @@ LimitCycleSummary Find(const System& system, const Context& template_context,
     return finish(LimitCycleTermination::kInvalidOptions, std::string("FindLimitCycle(): ") + e.what());
   }
   summary.coordinate_names = legs[0]->map->from_chart().GetCoordinateNames();
+  try {
+    // The names given to IgnoreInStateCheck() must be state elements.
+    for (int i = 0; i < m; ++i)
+      CheckStateReturn(legs[i]->map->to_chart(), template_context, template_context, 1.0);
+  } catch (const std::exception& e) {
+    return finish(LimitCycleTermination::kInvalidOptions, std::string("FindLimitCycle(): ") + e.what());
+  }
 
   // Node 0's template: the first crossing after the warm-up.
   std::unique_ptr<Context> node_context;
@@ -417,13 +422,12 @@ LimitCycleSummary Find(const System& system, const Context& template_context,
     double sum = 0.0;
     *ok = true;
     for (int i = 0; i < m; ++i) {
-      Eigen::VectorXd image;
-      double time = 0.0;
-      if (!EvaluateLeg(legs[i].get(), &shared, points[i], &image, &time)) {
+      const std::shared_ptr<const ReturnMapResult> run = EvaluateLeg(legs[i].get(), &shared, points[i]);
+      if (run == nullptr) {
         *ok = false;
         return -1.0;
       }
-      sum += legs[i]->map->to_chart().Difference(image, points[(i + 1) % m]).squaredNorm();
+      sum += legs[i]->map->to_chart().Difference(run->point, points[(i + 1) % m]).squaredNorm();
     }
     return std::sqrt(sum);
   };
@@ -477,6 +481,8 @@ LimitCycleSummary Find(const System& system, const Context& template_context,
                "local minimum of the residual, not a fixed point: there is no cycle near this "
                "start, or the return map is not smooth there)";
     }
+    if (!shared.first_event_change.empty())
+      reason += "; the return map is not smooth at some trial points: " + shared.first_event_change;
     if (shared.failures > 0 && ceres_summary.termination_type != ceres::FAILURE)
       reason += internal::StrCat("; ", shared.failures,
                                  " trial points had no valid return (last: ", shared.last_failure,
@@ -506,36 +512,94 @@ LimitCycleSummary Find(const System& system, const Context& template_context,
                                      " at the fixed point), where orbits shrink to a point."));
   }
 
-  // The cycle: legs' times, events, Jacobian, multipliers.
+  // The cycle: legs' times and events, and the whole state's return.
   summary.period_sec = 0.0;
   bool smooth = node_sections[0].kind() != PoincareSection::Kind::kDiscreteUpdate;
-  std::vector<Eigen::MatrixXd> leg_jacobians(m);
+  std::vector<std::shared_ptr<const ReturnMapResult>> runs(m);
   for (int i = 0; i < m; ++i) {
-    const ReturnMapResult r = legs[i]->map->Calc(*legs[i]->template_context, nodes[i]);
-    ++shared.simulations;
-    if (!r.succeeded())
+    runs[i] = EvaluateLeg(legs[i].get(), &shared, nodes[i]);
+    if (runs[i] == nullptr)
       return finish(LimitCycleTermination::kFailure,
-                    "FindLimitCycle(): the return map fails at the fixed point: " + r.message);
-    summary.leg_times_sec.push_back(r.return_time_sec);
-    summary.period_sec += r.return_time_sec;
-    for (const EventRecord& e : r.events.records()) {
-      summary.events.push_back(e);
-      if (GuardHasReset(system, e)) smooth = false;
-    }
-    if (r.num_discrete_updates > 0) smooth = false;
-    if (i == 0 && cycle_context != nullptr)
-      *cycle_context = legs[0]->map->from_chart().MakeContext(*legs[0]->template_context, nodes[0]);
+                    "FindLimitCycle(): the return map fails at the fixed point: " +
+                        shared.last_failure);
+    summary.leg_times_sec.push_back(runs[i]->return_time_sec);
+    summary.period_sec += runs[i]->return_time_sec;
+    for (const EventRecord& e : runs[i]->events.records()) summary.events.push_back(e);
+    if (!GetEventSequence(system, *runs[i]).names.empty() || runs[i]->num_discrete_updates > 0)
+      smooth = false;
   }
   summary.is_smooth = smooth;
+  if (cycle_context != nullptr)
+    *cycle_context = legs[0]->map->from_chart().MakeContext(*legs[0]->template_context, nodes[0]);
+  const double state_tolerance = options.state_tolerance_factor * options.residual_tolerance;
+  for (int i = 0; i < m; ++i) {
+    const int next = (i + 1) % m;
+    const std::unique_ptr<Context> start =
+        legs[next]->map->from_chart().MakeContext(*legs[next]->template_context, nodes[next]);
+    int reruns = 0;
+    summary.state_check = CheckStateReturnOfCycle(*legs[next]->map, *start, *runs[i]->context,
+                                                  *runs[next]->context, state_tolerance, &reruns);
+    shared.simulations += reruns;
+    if (summary.state_check.returned) continue;
+    const bool has_embedding = node_sections[next].has_embedding();
+    return finish(
+        LimitCycleTermination::kStateDoesNotReturn,
+        internal::StrCat(
+            "FindLimitCycle(): no limit cycle: the section's coordinates return (|P(x) - x| = ",
+            FormatNumber(summary.residual_norm), ") but the whole state does not",
+            m > 1 ? internal::StrCat(" (leg ", i, " to node ", next, ")") : std::string(), ": ",
+            summary.state_check.message, ". Every state element that can differ between points "
+            "of ", node_sections[next].GetDescription(), " must be a coordinate, or be rebuilt "
+            "from the coordinates by ",
+            has_embedding ? "its embedding (which does not rebuild these)"
+                          : "an embedding (PoincareSection::SetEmbedding())",
+            "; an element that does not act on the flow can be left out with "
+            "PoincareSection::IgnoreInStateCheck()."));
+  }
+
+  // The Jacobian and multipliers.
   if (options.compute_multipliers) {
-    Eigen::MatrixXd J = Eigen::MatrixXd::Identity(nodes[0].size(), nodes[0].size());
+    const int n = static_cast<int>(nodes[0].size());
+    Eigen::MatrixXd J = Eigen::MatrixXd::Identity(n, n);
+    Eigen::MatrixXd J_coarse = Eigen::MatrixXd::Identity(n, n);
+    bool estimated = options.extrapolate_jacobian;
     for (int i = 0; i < m; ++i) {
-      if (!JacobianOfLeg(legs[i].get(), &shared, options.jacobian, nodes[i],
-                         summary.leg_times_sec[i], &leg_jacobians[i]))
+      ReturnMapJacobian leg_jacobian;
+      if (!JacobianOfLeg(legs[i].get(), &shared, options.jacobian, nodes[i], *runs[i],
+                         &leg_jacobian))
         return finish(LimitCycleTermination::kFailure,
                       "FindLimitCycle(): a cycle was found but its Jacobian failed: " +
                           shared.last_failure);
-      J = leg_jacobians[i] * J;
+      if (!leg_jacobian.event_change.empty() && options.jacobian.require_same_events) {
+        summary.event_change = leg_jacobian.event_change;
+        return finish(
+            LimitCycleTermination::kNotSmooth,
+            internal::StrCat("FindLimitCycle(): a fixed point was found (|P(x) - x| = ",
+                             FormatNumber(summary.residual_norm), ", period ",
+                             FormatNumber(summary.period_sec), " s) but the return map is not "
+                             "smooth there, so it has no multipliers: ", m > 1 ?
+                             internal::StrCat("on leg ", i, ", ") : std::string(),
+                             leg_jacobian.event_change,
+                             " (the perturbed event sequence differs from the nominal one)."));
+      }
+      if (options.extrapolate_jacobian && leg_jacobian.steps.size() > 0) {
+        const int before = leg_jacobian.num_simulations;
+        leg_jacobian = ExtrapolateReturnMapJacobian(*legs[i]->map, *legs[i]->template_context,
+                                                    nodes[i], options.jacobian, *runs[i],
+                                                    leg_jacobian);
+        shared.simulations += leg_jacobian.num_simulations - before;
+      }
+      estimated = estimated && leg_jacobian.error_estimate >= 0.0;
+      J = leg_jacobian.jacobian * J;
+      if (estimated) J_coarse = leg_jacobian.coarse_jacobian * J_coarse;
+    }
+    if (estimated) {
+      summary.jacobian_error_estimate = (J - J_coarse).cwiseAbs().maxCoeff();
+      const Eigen::VectorXcd fine = SortedEigenvalues(J), coarse = SortedEigenvalues(J_coarse);
+      summary.multiplier_error_estimate = 0.0;
+      for (int k = 0; k < fine.size(); ++k)
+        summary.multiplier_error_estimate = std::max(
+            summary.multiplier_error_estimate, (coarse.array() - fine[k]).abs().minCoeff());
     }
     summary.return_map_jacobian = J;
     summary.multipliers = SortedEigenvalues(J);
@@ -621,7 +685,9 @@ std::string LimitCycleSummary::BriefReport() const {
   out << "FindLimitCycle: " << to_string(termination_type);
   if (termination_type == LimitCycleTermination::kInvalidOptions ||
       termination_type == LimitCycleTermination::kFailure ||
-      termination_type == LimitCycleTermination::kNoConvergence) {
+      termination_type == LimitCycleTermination::kNoConvergence ||
+      termination_type == LimitCycleTermination::kStateDoesNotReturn ||
+      termination_type == LimitCycleTermination::kNotSmooth) {
     out << ". " << message;
     return out.str();
   }
@@ -696,7 +762,13 @@ std::string LimitCycleSummary::FullReport() const {
           << std::abs(multipliers[i]) << "\n";
     out << "  spectral radius " << spectral_radius << ": " << (is_stable() ? "stable" : "unstable")
         << "\n";
+    if (multiplier_error_estimate >= 0.0)
+      out << std::setprecision(3) << "  error estimate     multipliers " << multiplier_error_estimate
+          << ", Jacobian entries " << jacobian_error_estimate << " (central differences with steps h, h / 2, h / 4)\n"
+          << std::setprecision(12);
   }
+  if (!state_check.message.empty()) out << "Whole state after one period\n  " << state_check.message << "\n";
+  if (!event_change.empty()) out << "Event change\n  " << event_change << "\n";
   if (monodromy_matrix.size() > 0) {
     Eigen::IOFormat format(10, 0, "  ", "\n", "  [", "]");
     out << "Monodromy matrix (smooth orbit, continuous state over one period)\n"

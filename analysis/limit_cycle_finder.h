@@ -79,11 +79,22 @@ enum class LimitCycleTermination {
   /// A fixed point was found but it is unstable and Options::require_stable is set. The
   /// cycle's values are filled in and usable as an unstable cycle.
   kUnstable,
+  /// The section's coordinates return (|r|_2 <= residual_tolerance) but the whole state does
+  /// not: an element that is not a coordinate, and is not rebuilt by the section's embedding,
+  /// differs after one period (summary.state_check names them and by how much). The point is
+  /// no cycle of the system; no multipliers are computed.
+  kStateDoesNotReturn,
+  /// A fixed point was found (the whole state returns) but the return map is not smooth
+  /// there: a perturbed run of the Jacobian crosses other events than the nominal run (an
+  /// event that fires at once, two events that change order). The period and fixed point are
+  /// usable; the multipliers would not be, and are not computed.
+  kNotSmooth,
   /// The options (or the section names) are invalid; nothing was computed.
   kInvalidOptions,
 };
 
-/// "CONVERGENCE", "NO_CONVERGENCE", "FAILURE", "UNSTABLE", "INVALID_OPTIONS".
+/// "CONVERGENCE", "NO_CONVERGENCE", "FAILURE", "UNSTABLE", "STATE_DOES_NOT_RETURN",
+/// "NOT_SMOOTH", "INVALID_OPTIONS".
 const char* to_string(LimitCycleTermination termination);
 
 /// The finder's default simulator settings: Dormand-Prince with relative and absolute
@@ -124,8 +135,14 @@ struct LimitCycleFinderOptions {
   ReturnMapJacobianOptions jacobian{};
 
   // --- Stopping rules ------------------------------------------------------------------
-  /// Converged when |P(xi) - xi|_2 <= residual_tolerance (in the coordinates' units).
+  /// Converged when |P(xi) - xi|_2 <= residual_tolerance (in the coordinates' units) and the
+  /// whole state returns (below).
   double residual_tolerance = 1e-10;
+  /// After the solve, every state element must return after one period to within
+  /// state_tolerance_factor * residual_tolerance * max(1, |element|) (CheckStateReturn(),
+  /// return_map.h); >= 1. An element that depends on the coordinates with a gain g returns to
+  /// about g * residual_tolerance, so the factor leaves room for gains up to about 100.
+  double state_tolerance_factor = 100.0;
   /// At most this many Levenberg-Marquardt iterations (accepted or rejected steps), >= 1.
   int max_iterations = 50;
   /// Ceres stops when a step changes the unknowns by less than
@@ -135,6 +152,11 @@ struct LimitCycleFinderOptions {
   // --- Results -------------------------------------------------------------------------
   /// Compute the Jacobian and multipliers at the fixed point.
   bool compute_multipliers = true;
+  /// Central differences: at the fixed point, compute the Jacobian also with the steps h / 2
+  /// and h / 4 (ExtrapolateReturnMapJacobian(), 4 n more simulations per leg), keep the
+  /// Richardson extrapolation or the plain J(h), whichever has the smaller error estimate, and
+  /// report the error estimates of the Jacobian and the multipliers. false: J(h), no estimate.
+  bool extrapolate_jacobian = true;
   /// For a smooth orbit, also the monodromy matrix and Floquet multipliers.
   bool compute_monodromy = true;
   /// Stable when the spectral radius is below 1 - stability_margin, in [0, 1). The default
@@ -192,6 +214,13 @@ struct LimitCycleSummary {
   Eigen::MatrixXd return_map_jacobian;
   /// Its eigenvalues, largest magnitude first.
   Eigen::VectorXcd multipliers;
+  /// Central differences with extrapolate_jacobian: max |J - J'| over the entries of the
+  /// return-map Jacobian J (R(h) or J(h), see ReturnMapJacobian) and its partner J'
+  /// (R(h / 2) or J(h / 2)), and the largest distance from a multiplier of J to the nearest
+  /// multiplier of J'. Both bound the error of the reported Jacobian and multipliers. -1 when
+  /// not estimated.
+  double jacobian_error_estimate = -1.0;
+  double multiplier_error_estimate = -1.0;
   /// max |multiplier|; -1 if not computed.
   double spectral_radius = -1.0;
   /// True for a smooth orbit (no resets, no discrete updates in a period).
@@ -204,6 +233,14 @@ struct LimitCycleSummary {
   Eigen::VectorXcd floquet_multipliers;
   std::complex<double> trivial_multiplier{NAN, NAN};
   double trivial_multiplier_alignment = -1.0;
+
+  /// The check that the whole state returns after one period (for multiple shooting, the
+  /// first leg whose end does not match the next node, or the last leg). Filled whenever the
+  /// coordinates converged.
+  StateReturnCheck state_check;
+  /// The first event change seen in a Jacobian's perturbed runs (at a trial point or at the
+  /// fixed point), or empty.
+  std::string event_change;
 
   /// Ceres' own FullReport() of the solve (empty if Ceres did not run).
   std::string ceres_report;

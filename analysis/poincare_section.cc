@@ -1,6 +1,8 @@
 #include "poincare/analysis/poincare_section.h"
 
+#include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include "poincare/analysis/system_paths.h"
 #include "poincare/framework/error.h"
@@ -67,6 +69,16 @@ PoincareSection PoincareSection::AtDiscreteUpdate(std::string leaf_path) {
 
 PoincareSection& PoincareSection::AddCoordinate(SectionCoordinateSpec spec) {
   coordinates_.push_back(std::move(spec));
+  return *this;
+}
+
+PoincareSection& PoincareSection::SetEmbedding(SectionEmbedding embedding) {
+  embedding_ = std::move(embedding);
+  return *this;
+}
+
+PoincareSection& PoincareSection::IgnoreInStateCheck(std::string name) {
+  ignored_.push_back(std::move(name));
   return *this;
 }
 
@@ -287,6 +299,25 @@ void SectionChart::SetCoordinates(const Eigen::Ref<const Eigen::VectorXd>& point
                            ? Wrapped(i, point[i]) + context->get_time()
                            : Wrapped(i, point[i]);
     leaf.SetDiscreteState(c.group, group);
+  }
+  if (!section_.has_embedding()) return;
+  Eigen::VectorXd wrapped(size());
+  for (int i = 0; i < size(); ++i) wrapped[i] = Wrapped(i, point[i]);
+  try {
+    section_.embedding()(wrapped, context);
+  } catch (const std::exception& e) {
+    internal::ThrowLogicError(internal::StrCat("the embedding of ", section_.GetDescription(),
+                                               " threw: ", e.what()));
+  }
+  const Eigen::VectorXd written = CalcCoordinates(*context);
+  for (int i = 0; i < size(); ++i) {
+    // Time-relative coordinates come back through (t + point) - t: rounding of eps * t.
+    const double scale = std::max({1.0, std::abs(wrapped[i]), std::abs(context->get_time())});
+    POINCARE_THROW_UNLESS(std::abs(written[i] - wrapped[i]) <= 1e-13 * scale, "the embedding of ",
+                          section_.GetDescription(), " changed the coordinate '",
+                          coordinates_[i].name, "' from ", FormatNumber(wrapped[i]), " to ",
+                          FormatNumber(written[i]),
+                          "; an embedding writes only the elements that are not coordinates.");
   }
 }
 

@@ -30,6 +30,14 @@
 /// For this to be exact, the elements left to the template must be the same at every
 /// crossing of the cycle (the mode after the event, a velocity that is zero at a bottom).
 ///
+/// Embedding. Where elements that are not coordinates are functions of them on the section
+/// (the swing angle of a walker just after heelstrike is twice the stance angle), the section
+/// can carry an *embedding*: a user function called after the coordinates are written, which
+/// writes those elements from the coordinates. The section is then a reduced one: its return
+/// map, Jacobian and multipliers are those of the map of the coordinates alone. Whether the
+/// whole state (not only the coordinates) returns at a fixed point is checked by
+/// CheckStateReturn() (return_map.h), which FindLimitCycle() runs after every solve.
+///
 /// A PoincareSection is a description by names; SectionChart binds it to a System.
 /// Units: SI (seconds for time-relative coordinates).
 
@@ -67,6 +75,13 @@ struct SectionCoordinateSpec {
   /// > 0: the coordinate is periodic with this period (a phase: 1); differences wrap.
   double wrap_period = 0.0;
 };
+
+/// Writes, into `context` (a root context whose section coordinates have just been set to
+/// `point`), every state element that is a function of the coordinates on the section. It must
+/// not change the coordinates themselves, must be a pure function of (point, template) and is
+/// called from several threads at once (each with its own context).
+using SectionEmbedding =
+    std::function<void(const Eigen::Ref<const Eigen::VectorXd>& point, Context* context)>;
 
 class PoincareSection {
  public:
@@ -107,6 +122,15 @@ class PoincareSection {
                                          double wrap_period = 0.0);
   /// Adds a coordinate as specified.
   PoincareSection& AddCoordinate(SectionCoordinateSpec spec);
+  /// Sets the embedding (see the file comment): the function that rebuilds the elements that
+  /// are not coordinates from the coordinates. Returns *this.
+  PoincareSection& SetEmbedding(SectionEmbedding embedding);
+  /// Leaves a state element out of the check that the whole state returns
+  /// (CheckStateReturn()): an element that does not act on the flow and need not come back,
+  /// such as an odometer, a step counter or a log. `name` is as the check reports it:
+  /// "walker/toe" (continuous), "walker/d1[0]" (discrete group 1, element 0), "walker/a0"
+  /// (abstract state 0). Returns *this.
+  PoincareSection& IgnoreInStateCheck(std::string name);
 
   Kind kind() const { return kind_; }
   /// The guard name, the function's name or the leaf path.
@@ -116,6 +140,9 @@ class PoincareSection {
   bool apply_reset() const { return apply_reset_; }
   bool is_empty() const { return kind_ == Kind::kFunction && !function_; }
   const std::vector<SectionCoordinateSpec>& coordinate_specs() const { return coordinates_; }
+  const SectionEmbedding& embedding() const { return embedding_; }
+  bool has_embedding() const { return static_cast<bool>(embedding_); }
+  const std::vector<std::string>& ignored_in_state_check() const { return ignored_; }
   /// "guard 'hopper1/bottom'", "section function 'y=0' (falling)", "the discrete update of
   /// 'map'".
   std::string GetDescription() const;
@@ -127,6 +154,8 @@ class PoincareSection {
   std::function<double(const Context&)> function_;
   bool apply_reset_ = true;
   std::vector<SectionCoordinateSpec> coordinates_;
+  SectionEmbedding embedding_;
+  std::vector<std::string> ignored_;
 };
 
 /// A PoincareSection bound to a System: its coordinates resolved to indices, so that points
@@ -164,10 +193,12 @@ class SectionChart {
 
   /// Reads the coordinates of `context` (a root context of the system). O(size()).
   Eigen::VectorXd CalcCoordinates(const Context& context) const;
-  /// Writes `point` (dim size()) into `context`, leaving everything else as it is.
-  /// Time-relative coordinates are written relative to the context's current time; periodic
-  /// coordinates are written reduced to [0, period).
-  /// @throws std::exception on a size mismatch.
+  /// Writes `point` (dim size()) into `context`, then calls the section's embedding, if it
+  /// has one; everything else is left as it is. Time-relative coordinates are written
+  /// relative to the context's current time; periodic coordinates are written reduced to
+  /// [0, period).
+  /// @throws std::exception on a size mismatch, if the embedding throws (its message is
+  ///         kept) or if it changes a coordinate.
   void SetCoordinates(const Eigen::Ref<const Eigen::VectorXd>& point, Context* context) const;
   /// A copy of `template_context` with `point` written in: the reconstruction of a point on
   /// the section.

@@ -79,9 +79,91 @@ struct ReturnMapResult {
   long long num_derivative_evaluations = 0;
   /// Periodic discrete updates applied during the run.
   long long num_discrete_updates = 0;
+  /// The time [s] of the run's start context.
+  double start_time_sec = 0.0;
 
   bool succeeded() const { return status == ReturnMapStatus::kReturned; }
 };
+
+/// What a run crossed that can change its state, in order: the names
+/// ("diagram/walker/heelstrike") and times [s, from the start] of the events of guards with a
+/// reset (counted section crossings or not), and the number of periodic discrete updates.
+/// Witnesses (guards without a reset, section functions) change nothing and are left out.
+/// Two runs of a return map from nearby points are on the same smooth branch of the map only
+/// if their sequences have the same names in the same order and the same number of updates;
+/// the times differ.
+struct EventSequence {
+  std::vector<std::string> names;
+  std::vector<double> times_sec;
+  long long num_discrete_updates = 0;
+};
+
+/// The event sequence of a run of a return map of `system`.
+EventSequence GetEventSequence(const System& system, const ReturnMapResult& result);
+
+/// Empty if `perturbed` has the names and update count of `nominal`; otherwise one sentence
+/// that names the first difference ("the perturbed run has an extra event,
+/// 'diagram/walker/heelstrike' at t = 1.2e-05 s after the start, before the nominal run's
+/// first event ...").
+std::string DescribeEventSequenceDifference(const EventSequence& nominal,
+                                            const EventSequence& perturbed);
+
+/// Where a state element is in a root context.
+struct StateElementLocation {
+  enum class Kind { kContinuous, kDiscrete, kAbstract };
+  Kind kind = Kind::kContinuous;
+  int leaf = -1;   ///< Discrete and abstract: the leaf's index (GetLeafSystems() order).
+  int group = -1;  ///< Discrete: the group.
+  int index = -1;  ///< Continuous: the root index; discrete: the element; abstract: the index.
+};
+
+/// One state element that does not come back after a period (see CheckStateReturn()).
+struct StateElementMismatch {
+  /// "walker/ph" (continuous), "hopper1/d1[0]" (discrete group 1, element 0), "hopper1/mode"
+  /// (a HybridSystem's mode), "leaf/a0" or "leaf/a0[2]" (abstract state 0).
+  std::string name;
+  double start = 0.0;       ///< Its value at the start of the period.
+  double end = 0.0;         ///< Its value one period later.
+  double difference = 0.0;  ///< end - start (wrapped for a periodic coordinate).
+  double tolerance = 0.0;   ///< The bound it exceeds.
+  std::string note;         ///< For modes and non-numeric values: what they were.
+  StateElementLocation location;
+};
+
+/// The result of CheckStateReturn().
+struct StateReturnCheck {
+  /// Every compared element came back within its tolerance.
+  bool returned = false;
+  /// Elements compared (continuous, discrete, and abstract values of a comparable type), not
+  /// counting those found to be bookkeeping (CheckStateReturnOfCycle()).
+  int num_compared = 0;
+  /// The elements that did not come back, largest |difference| / tolerance first.
+  std::vector<StateElementMismatch> mismatches;
+  /// Abstract states of a type that cannot be compared, "leaf/a0 (type)"; the elements left
+  /// out by PoincareSection::IgnoreInStateCheck(); and the elements that do not return but do
+  /// not act on the flow (CheckStateReturnOfCycle()), with their values.
+  std::vector<std::string> not_compared;
+  /// One sentence: which elements do not return and by how much, or that all do.
+  std::string message;
+};
+
+/// Checks that the whole state of `end` (a context one period after `start`, both root
+/// contexts of chart.get_system() on chart's section) is the state of `start`: every element
+/// of the continuous state and of every discrete-state group, and every abstract state of a
+/// comparable type (bool, int, long, double, std::string, Eigen::VectorXd; others are listed
+/// as not compared). Element k returns if |end_k - start_k| <= tolerance * max(1, |start_k|),
+/// where
+///  - a periodic coordinate's difference is wrapped into [-period/2, period/2);
+///  - a time-relative coordinate is compared relative to each context's time;
+///  - a discrete or abstract real that is not a coordinate returns if it comes back to its
+///    value or to its value plus the time elapsed (a time stamp the period sets again, like
+///    the time of the event that defines the section);
+///  - a HybridSystem's mode must be equal.
+/// The time itself is not compared. Cost: O(size of the state).
+/// @throws std::exception if the contexts do not belong to the chart's system, or a name given
+///         to IgnoreInStateCheck() is no element of it (the message lists the valid names).
+StateReturnCheck CheckStateReturn(const SectionChart& chart, const Context& start,
+                                  const Context& end, double tolerance);
 
 /// Follows a return-map run event by event (used for variational equations). OnEvents() is
 /// called after every group of simultaneous events.
@@ -143,5 +225,18 @@ class ReturnMap {
   SectionChart to_;
   ReturnMapOptions options_;
 };
+
+/// CheckStateReturn(end vs start), and then, for the elements that do not return, whether
+/// they act on the flow: `map` is run from `start` with those elements set to their values in
+/// `end`, and the run's end is compared with `map_end` (the end of `map`'s run from `start`)
+/// on every other element. Elements whose values change nothing there over one period are
+/// bookkeeping (a step counter, an odometer, a measured period nothing reads); they are
+/// accepted and listed in not_compared. For single shooting `map_end` is `end`; for multiple
+/// shooting, `start` is node i + 1, `end` the end of leg i, `map` leg i + 1 and `map_end` its
+/// end. Costs one run of `map`, made only when some element does not return.
+/// @param[out] num_simulations incremented by the runs made.
+StateReturnCheck CheckStateReturnOfCycle(const ReturnMap& map, const Context& start,
+                                         const Context& end, const Context& map_end,
+                                         double tolerance, int* num_simulations);
 
 }  // namespace poincare

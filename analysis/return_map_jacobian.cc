@@ -368,37 +368,115 @@ class VariationalObserver final : public ReturnMapObserver {
   std::string failure_;
 };
 
-// The embedding dz/dxi of a chart's coordinates (dim n_z x size) and the reading dxi/dz.
-Eigen::MatrixXd CalcEmbedding(const SectionChart& chart, const ExtendedState& layout) {
+// The index in z of a coordinate's own element.
+int ExtendedIndex(const SectionChart::Coordinate& c, const ExtendedState& layout) {
+  if (c.kind == SectionCoordinateSpec::Kind::kContinuousState) return 1 + c.root_index;
+  const int index = layout.DiscreteIndex(c.leaf_index, c.group, c.element);
+  POINCARE_THROW_UNLESS(index >= 0, "the variational method holds coordinate '", c.name,
+                        "' fixed (the mode group of a HybridSystem); drop it from the "
+                        "section's coordinates or use central differences.");
+  return index;
+}
+
+// The embedding dz/dxi of a chart's coordinates at `point` (dim n_z x size). The rows of the
+// coordinates' own elements are unit vectors; with a section embedding, the other rows are
+// central differences of the embedding (a user function; no simulation).
+Eigen::MatrixXd CalcEmbedding(const SectionChart& chart, const ExtendedState& layout,
+                              const Context& template_context, const Eigen::VectorXd& point) {
   Eigen::MatrixXd E = Eigen::MatrixXd::Zero(layout.size(), chart.size());
+  std::vector<int> own_rows;
   for (int i = 0; i < chart.size(); ++i) {
-    const SectionChart::Coordinate& c = chart.coordinates()[i];
-    if (c.kind == SectionCoordinateSpec::Kind::kContinuousState) {
-      E(1 + c.root_index, i) = 1.0;
-    } else {
-      const int index = layout.DiscreteIndex(c.leaf_index, c.group, c.element);
-      POINCARE_THROW_UNLESS(index >= 0, "the variational method holds coordinate '", c.name,
-                            "' fixed (the mode group of a HybridSystem); drop it from the "
-                            "section's coordinates or use central differences.");
-      E(index, i) = 1.0;
-    }
+    const int row = ExtendedIndex(chart.coordinates()[i], layout);
+    E(row, i) = 1.0;
+    own_rows.push_back(row);
+  }
+  if (!chart.get_section().has_embedding()) return E;
+  for (int i = 0; i < chart.size(); ++i) {
+    const double h = ExtendedState::LocalStep(point[i]);
+    Eigen::VectorXd plus = point, minus = point;
+    plus[i] += h;
+    minus[i] -= h;
+    const Eigen::VectorXd column = (layout.Get(*chart.MakeContext(template_context, plus)) -
+                                    layout.Get(*chart.MakeContext(template_context, minus))) /
+                                   (2.0 * h);
+    for (int row = 0; row < layout.size(); ++row)
+      if (std::find(own_rows.begin(), own_rows.end(), row) == own_rows.end()) E(row, i) = column[row];
   }
   return E;
 }
 
 Eigen::MatrixXd CalcReading(const SectionChart& chart, const ExtendedState& layout) {
-  Eigen::MatrixXd C = CalcEmbedding(chart, layout).transpose();
-  for (int i = 0; i < chart.size(); ++i)
-    if (chart.coordinates()[i].kind == SectionCoordinateSpec::Kind::kDiscreteState &&
-        chart.coordinates()[i].discrete_kind == DiscreteCoordinateKind::kTimeRelative)
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(chart.size(), layout.size());
+  for (int i = 0; i < chart.size(); ++i) {
+    const SectionChart::Coordinate& c = chart.coordinates()[i];
+    C(i, ExtendedIndex(c, layout)) = 1.0;
+    if (c.kind == SectionCoordinateSpec::Kind::kDiscreteState &&
+        c.discrete_kind == DiscreteCoordinateKind::kTimeRelative)
       C(i, 0) = -1.0;
+  }
   return C;
 }
+
+// "coordinate 1 ('walker/th') by +2e-05".
+std::string DescribeStep(const SectionChart& chart, int j, double step) {
+  return internal::StrCat("coordinate ", j, " ('", chart.GetCoordinateNames()[j], "') by ",
+                          step > 0 ? "+" : "-", FormatNumber(std::abs(step)));
+}
+
+// The perturbed runs of one set of steps: the columns, and per column the first failure or
+// event change.
+struct Columns {
+  Eigen::MatrixXd jacobian;
+  std::vector<std::string> failures;
+  std::vector<std::string> changes;
+};
+
+Columns RunColumns(const ReturnMap& map, const Context& template_context,
+                   const Eigen::VectorXd& point, const Eigen::VectorXd& steps,
+                   const EventSequence& nominal_events, int num_threads) {
+  const int n = static_cast<int>(point.size());
+  Columns out;
+  out.jacobian.resize(map.to_chart().size(), n);
+  out.failures.resize(n);
+  out.changes.resize(n);
+  ParallelFor(n, num_threads, [&](int j) {
+    Eigen::VectorXd image[2];
+    for (int side = 0; side < 2; ++side) {
+      const double step = side == 0 ? steps[j] : -steps[j];
+      Eigen::VectorXd xi = point;
+      xi[j] += step;
+      const ReturnMapResult r = map.Calc(template_context, xi);
+      if (!r.succeeded()) {
+        out.failures[j] = internal::StrCat("the return map failed at ",
+                                           DescribeStep(map.from_chart(), j, step), ": ", r.message);
+        return;
+      }
+      const std::string change = DescribeEventSequenceDifference(
+          nominal_events, GetEventSequence(map.get_system(), r));
+      if (!change.empty() && out.changes[j].empty())
+        out.changes[j] = internal::StrCat("a step of ", DescribeStep(map.from_chart(), j, step),
+                                          " changes the events: ", change);
+      image[side] = r.point;
+    }
+    out.jacobian.col(j) = map.to_chart().Difference(image[0], image[1]) / (2.0 * steps[j]);
+  });
+  return out;
+}
+
+std::string FirstNonEmpty(const std::vector<std::string>& list) {
+  for (const std::string& s : list)
+    if (!s.empty()) return s;
+  return "";
+}
+
+constexpr const char* kNotSmooth =
+    ": the return map is not smooth at this point (a central difference would mix two of its "
+    "branches, and the variational equations follow one of them only)";
 
 ReturnMapJacobian CentralDifferences(const ReturnMap& map, const Context& template_context,
                                      const Eigen::VectorXd& point,
                                      const ReturnMapJacobianOptions& options,
-                                     double return_time_sec, int extra_simulations) {
+                                     const ReturnMapResult& nominal, int extra_simulations) {
   ReturnMapJacobian out;
   const bool discrete =
       map.to_chart().get_section().kind() == PoincareSection::Kind::kDiscreteUpdate &&
@@ -407,36 +485,80 @@ ReturnMapJacobian CentralDifferences(const ReturnMap& map, const Context& templa
       options.relative_step > 0.0
           ? options.relative_step
           : CalcAutomaticRelativeStep(discrete ? nullptr : &map.get_options().simulator,
-                                      return_time_sec);
+                                      nominal.return_time_sec);
   const int n = static_cast<int>(point.size());
+  out.relative_step = eta;
   out.steps = StepsFor(point, eta);
-  out.jacobian.resize(map.to_chart().size(), n);
-  std::vector<std::string> failures(n);
-  ParallelFor(n, options.num_threads, [&](int j) {
-    Eigen::VectorXd plus = point, minus = point;
-    plus[j] += out.steps[j];
-    minus[j] -= out.steps[j];
-    const ReturnMapResult rp = map.Calc(template_context, plus);
-    const ReturnMapResult rm = map.Calc(template_context, minus);
-    if (!rp.succeeded() || !rm.succeeded()) {
-      failures[j] = internal::StrCat("the return map failed at coordinate ", j, " ('",
-                                     map.from_chart().GetCoordinateNames()[j], "') +- ",
-                                     FormatNumber(out.steps[j]), ": ",
-                                     !rp.succeeded() ? rp.message : rm.message);
-      return;
-    }
-    out.jacobian.col(j) = map.to_chart().Difference(rp.point, rm.point) / (2.0 * out.steps[j]);
-  });
+  const EventSequence nominal_events = GetEventSequence(map.get_system(), nominal);
+  Columns fine = RunColumns(map, template_context, point, out.steps, nominal_events,
+                            options.num_threads);
   out.num_simulations = 2 * n + extra_simulations;
-  for (const std::string& f : failures)
-    if (!f.empty()) {
-      out.message = "CalcReturnMapJacobian(): " + f;
-      return out;
-    }
+  const std::string failure = FirstNonEmpty(fine.failures);
+  if (!failure.empty()) {
+    out.message = "CalcReturnMapJacobian(): " + failure;
+    return out;
+  }
+  out.jacobian = std::move(fine.jacobian);
+  out.event_change = FirstNonEmpty(fine.changes);
+  if (!out.event_change.empty() && options.require_same_events) {
+    out.not_smooth = true;
+    out.message = "CalcReturnMapJacobian(): " + out.event_change + kNotSmooth + ".";
+    return out;
+  }
   out.succeeded = true;
   out.message = internal::StrCat("CalcReturnMapJacobian(): central differences with eta = ",
                                  FormatNumber(eta), ".");
+  if (options.extrapolate)
+    return ExtrapolateReturnMapJacobian(map, template_context, point, options, nominal, out);
   return out;
+}
+
+// Variational method: whether a perturbed start, unlike the nominal one, lies on the
+// pre-crossing side of a guard with a reset that the flow then crosses at once (within the
+// map's min_return_time_sec, on the linear prediction g + g' tau). Such a start takes another
+// branch of the map (the reset fires at the start) that the variational equations, which
+// follow the nominal run only, cannot see. Returns the first such case, or "".
+std::string FindImmediateCrossingChange(const ReturnMap& map, const Context& template_context,
+                                        const Eigen::VectorXd& point, const Eigen::VectorXd& steps) {
+  const System& system = map.get_system();
+  std::vector<const LeafSystem*> leaves;
+  system.GetLeafSystems(&leaves);
+  const double window = map.get_options().min_return_time_sec;
+  if (!(window > 0.0) || system.num_continuous_states() == 0) return "";
+  auto predicts_crossing = [&](const Context& context, int leaf, const Guard& guard) {
+    const double g = guard.Evaluate(context.get_leaf_context(leaf));
+    const double dt = 1e-7 * std::max(1.0, window);
+    std::unique_ptr<Context> ahead = context.Clone();
+    Eigen::VectorXd xdot;
+    system.CalcTimeDerivatives(context, &xdot);
+    ahead->SetTime(context.get_time() + dt);
+    ahead->SetContinuousStateVector(context.CopyContinuousStateVector() + dt * xdot);
+    const double rate = (guard.Evaluate(ahead->get_leaf_context(leaf)) - g) / dt;
+    return guard.IsTriggered(g, g + rate * window);
+  };
+  const std::unique_ptr<Context> start = map.from_chart().MakeContext(template_context, point);
+  for (int k = 0; k < static_cast<int>(leaves.size()); ++k)
+    for (int q = 0; q < leaves[k]->num_guards(); ++q) {
+      const Guard& guard = leaves[k]->get_guard(q);
+      if (!guard.has_reset()) continue;
+      const bool nominal = predicts_crossing(*start, k, guard);
+      for (int j = 0; j < point.size(); ++j)
+        for (const double step : {steps[j], -steps[j]}) {
+          Eigen::VectorXd xi = point;
+          xi[j] += step;
+          const std::unique_ptr<Context> perturbed = map.from_chart().MakeContext(template_context, xi);
+          if (predicts_crossing(*perturbed, k, guard) == nominal) continue;
+          return internal::StrCat(
+              "a step of ", DescribeStep(map.from_chart(), j, step), " ",
+              nominal ? "takes the start off" : "puts the start on",
+              " the pre-crossing side of ", guard.GetDescription(), ", which the ",
+              nominal ? "nominal" : "perturbed", " run then crosses at once (g = ",
+              FormatNumber(guard.Evaluate(
+                  (nominal ? *start : *perturbed).get_leaf_context(k))),
+              " at its start): the perturbed run's events differ from the nominal run's");
+        }
+    }
+  return "";
 }
 
 }  // namespace
@@ -444,7 +566,7 @@ ReturnMapJacobian CentralDifferences(const ReturnMap& map, const Context& templa
 ReturnMapJacobian CalcReturnMapJacobian(const ReturnMap& map, const Context& template_context,
                                         const Eigen::Ref<const Eigen::VectorXd>& point_in,
                                         const ReturnMapJacobianOptions& options,
-                                        double return_time_sec) {
+                                        const ReturnMapResult* nominal) {
   ReturnMapJacobian out;
   const Eigen::VectorXd point = point_in;
   try {
@@ -463,42 +585,51 @@ ReturnMapJacobian CalcReturnMapJacobian(const ReturnMap& map, const Context& tem
         map.to_chart().get_section().kind() == PoincareSection::Kind::kDiscreteUpdate;
     if (options.method == JacobianMethod::kCentralDifferences ||
         (discrete_section && map.get_system().num_continuous_states() == 0)) {
+      ReturnMapResult own;
       int extra = 0;
-      if (return_time_sec <= 0.0 && !discrete_section) {
-        const ReturnMapResult nominal = map.Calc(template_context, point);
+      if (nominal == nullptr) {
+        own = map.Calc(template_context, point);
         extra = 1;
-        if (!nominal.succeeded()) {
-          out.message = "CalcReturnMapJacobian(): at the point itself: " + nominal.message;
+        if (!own.succeeded()) {
+          out.message = "CalcReturnMapJacobian(): at the point itself: " + own.message;
           out.num_simulations = 1;
           return out;
         }
-        return_time_sec = nominal.return_time_sec;
+        nominal = &own;
       }
       // A discrete-time map has no integration error: its central differences are the local
       // derivatives the variational method would take, so both methods are this one.
-      return CentralDifferences(map, template_context, point, options, return_time_sec, extra);
+      return CentralDifferences(map, template_context, point, options, *nominal, extra);
     }
     // Variational equations.
     std::unique_ptr<Context> start = map.from_chart().MakeContext(template_context, point);
     VariationalObserver observer(map, *start);
-    const ReturnMapResult nominal = map.CalcFromContext(*start, &observer);
+    const ReturnMapResult run = map.CalcFromContext(*start, &observer);
     out.num_simulations = 1;
-    if (!nominal.succeeded()) {
-      out.message = "CalcReturnMapJacobian(): " + nominal.message;
+    if (!run.succeeded()) {
+      out.message = "CalcReturnMapJacobian(): " + run.message;
       return out;
     }
     if (observer.failed()) {
       out.message = "CalcReturnMapJacobian(): " + observer.failure();
       return out;
     }
-    if (nominal.num_discrete_updates > 0) {
+    if (run.num_discrete_updates > 0) {
       out.message = internal::StrCat(
           "CalcReturnMapJacobian(): the variational method does not support periodic discrete "
-          "updates inside a continuous run (", nominal.num_discrete_updates,
+          "updates inside a continuous run (", run.num_discrete_updates,
           " happened); use JacobianMethod::kCentralDifferences.");
       return out;
     }
-    const Eigen::MatrixXd E = CalcEmbedding(map.from_chart(), observer.layout());
+    const Eigen::VectorXd steps =
+        StepsFor(point, CalcAutomaticRelativeStep(&map.get_options().simulator, run.return_time_sec));
+    out.event_change = FindImmediateCrossingChange(map, template_context, point, steps);
+    if (!out.event_change.empty() && options.require_same_events) {
+      out.not_smooth = true;
+      out.message = "CalcReturnMapJacobian(): " + out.event_change + kNotSmooth + ".";
+      return out;
+    }
+    const Eigen::MatrixXd E = CalcEmbedding(map.from_chart(), observer.layout(), template_context, point);
     const Eigen::MatrixXd C = CalcReading(map.to_chart(), observer.layout());
     out.jacobian = C * observer.phi() * E;
     out.succeeded = true;
@@ -509,6 +640,52 @@ ReturnMapJacobian CalcReturnMapJacobian(const ReturnMap& map, const Context& tem
     out.message = std::string("CalcReturnMapJacobian(): ") + e.what();
     return out;
   }
+}
+
+ReturnMapJacobian ExtrapolateReturnMapJacobian(const ReturnMap& map,
+                                               const Context& template_context,
+                                               const Eigen::Ref<const Eigen::VectorXd>& point_in,
+                                               const ReturnMapJacobianOptions& options,
+                                               const ReturnMapResult& nominal,
+                                               const ReturnMapJacobian& fine) {
+  ReturnMapJacobian out = fine;
+  const Eigen::VectorXd point = point_in;
+  const int n = static_cast<int>(point.size());
+  const EventSequence nominal_events = GetEventSequence(map.get_system(), nominal);
+  Eigen::MatrixXd level[2];  // J(h / 2), J(h / 4)
+  for (int k = 0; k < 2; ++k) {
+    const Columns columns = RunColumns(map, template_context, point, fine.steps / (2.0 * (k + 1)),
+                                       nominal_events, options.num_threads);
+    out.num_simulations += 2 * n;
+    std::string why = FirstNonEmpty(columns.failures);
+    if (why.empty()) why = FirstNonEmpty(columns.changes);
+    if (!why.empty()) {
+      out.message += internal::StrCat(" Not extrapolated: with steps h / ", 2 * (k + 1), ", ",
+                                      why, ".");
+      return out;
+    }
+    level[k] = columns.jacobian;
+  }
+  // R(h / 2) has no h^2 error; when the noise (~ eps_sim / h, amplified by the extrapolation)
+  // dominates instead, J(h) is better. Keep the one whose estimate is smaller.
+  const Eigen::MatrixXd extrapolated = (4.0 * level[0] - fine.jacobian) / 3.0;
+  const Eigen::MatrixXd partner = (4.0 * level[1] - level[0]) / 3.0;
+  const double extrapolated_error = (extrapolated - partner).cwiseAbs().maxCoeff();
+  const double plain_error = (fine.jacobian - level[0]).cwiseAbs().maxCoeff();
+  out.extrapolated = extrapolated_error < plain_error;
+  if (out.extrapolated) {
+    out.jacobian = extrapolated;
+    out.coarse_jacobian = partner;
+    out.error_estimate = extrapolated_error;
+  } else {
+    out.coarse_jacobian = level[0];
+    out.error_estimate = plain_error;
+  }
+  out.message += internal::StrCat(
+      out.extrapolated ? " Richardson-extrapolated from steps h, h / 2, h / 4"
+                       : " Not extrapolated (J(h) is the better estimate: noise dominates)",
+      "; error estimate ", FormatNumber(out.error_estimate), ".");
+  return out;
 }
 
 MonodromyMatrix CalcMonodromyMatrix(const ReturnMap& map, const Context& start, double period_sec,

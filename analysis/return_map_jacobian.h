@@ -67,6 +67,18 @@ struct ReturnMapJacobianOptions {
   double relative_step = 0.0;
   /// Central differences: columns computed in parallel on this many threads (>= 1).
   int num_threads = 1;
+  /// Compare the events of every perturbed run (central differences) or of every perturbed
+  /// start (variational) with the nominal run's; where they differ the map is not smooth at
+  /// the point and the Jacobian fails, saying which coordinate, which direction and which
+  /// event. false: the Jacobian is computed anyway and the difference is only reported in
+  /// ReturnMapJacobian::event_change (the finder does this at its trial points, where the
+  /// Jacobian only steers the iterations).
+  bool require_same_events = true;
+  /// Central differences: Richardson extrapolation (ExtrapolateReturnMapJacobian()): the
+  /// Jacobian is also computed with the steps h / 2 and h / 4, and the better of
+  /// (4 J(h / 2) - J(h)) / 3 (no h^2 error term) and J(h) is returned with an error estimate.
+  /// Costs 4 n more simulations.
+  bool extrapolate = false;
 };
 
 struct ReturnMapJacobian {
@@ -74,10 +86,26 @@ struct ReturnMapJacobian {
   std::string message = "CalcReturnMapJacobian() was not called.";
   /// d(to coordinates)/d(from coordinates), dim to.size() x from.size().
   Eigen::MatrixXd jacobian;
-  /// Central differences: the step h_j used for each column.
+  /// Central differences: the relative step eta and the step h_j used for each column.
+  double relative_step = 0.0;
   Eigen::VectorXd steps;
   /// Simulations run.
   int num_simulations = 0;
+  /// Empty if every perturbed run crossed the same events as the nominal run; otherwise the
+  /// first difference: the coordinate, the direction of its step and the event.
+  std::string event_change;
+  /// True if the failure (succeeded = false) is an event change: the map is not smooth here.
+  bool not_smooth = false;
+  /// Richardson extrapolation (ReturnMapJacobianOptions::extrapolate): from J(h), J(h / 2)
+  /// and J(h / 4), R(h) = (4 J(h / 2) - J(h)) / 3 has no h^2 error term, and
+  /// max |R(h) - R(h / 2)| (R(h / 2) = (4 J(h / 4) - J(h / 2)) / 3) estimates its error (its
+  /// h^4 part, or its rounding noise, whichever dominates); max |J(h) - J(h / 2)| estimates that
+  /// of J(h). `jacobian` is the one of the two with the smaller estimate (`extrapolated` says
+  /// which), `coarse_jacobian` its partner (R(h / 2) or J(h / 2)) and `error_estimate` that
+  /// estimate. -1 when not estimated.
+  bool extrapolated = false;
+  Eigen::MatrixXd coarse_jacobian;
+  double error_estimate = -1.0;
 };
 
 /// The automatic relative step eta = cbrt(eps_sim) of the file comment, for a return of
@@ -86,13 +114,26 @@ struct ReturnMapJacobian {
 double CalcAutomaticRelativeStep(const SimulatorOptions* options, double return_time_sec);
 
 /// dP/dxi at `point` of `map`, with `template_context` as in ReturnMap::Calc().
-/// @param return_time_sec the return time at the point (for the automatic step), or <= 0 if
-///        unknown (one extra simulation finds it).
+/// @param nominal the run of the map from `point` (for the automatic step and the events to
+///        compare with), or null (one extra simulation makes it).
 /// Never throws for a failed run; the result says why.
 ReturnMapJacobian CalcReturnMapJacobian(const ReturnMap& map, const Context& template_context,
                                         const Eigen::Ref<const Eigen::VectorXd>& point,
                                         const ReturnMapJacobianOptions& options = {},
-                                        double return_time_sec = -1.0);
+                                        const ReturnMapResult* nominal = nullptr);
+
+/// Richardson extrapolation of the central differences `fine` = J(h) (a successful result of
+/// CalcReturnMapJacobian() at `point` with `options`, whose run is `nominal`): computes
+/// J(h / 2) and J(h / 4) and returns R(h) or J(h), whichever has the smaller error estimate,
+/// with that estimate, as described in ReturnMapJacobian. If a run with the smaller steps fails
+/// or crosses other events than the nominal run, returns `fine` without an estimate and says so
+/// in the message. Costs 4 n simulations.
+ReturnMapJacobian ExtrapolateReturnMapJacobian(const ReturnMap& map,
+                                               const Context& template_context,
+                                               const Eigen::Ref<const Eigen::VectorXd>& point,
+                                               const ReturnMapJacobianOptions& options,
+                                               const ReturnMapResult& nominal,
+                                               const ReturnMapJacobian& fine);
 
 struct MonodromyMatrix {
   bool succeeded = false;

@@ -154,7 +154,7 @@ TEST(JugglerCycleTest, OutOfPhaseCycleHasTheMultipliersOfMap10) {
 // summary's multipliers are no multipliers of either side (1.655 here), though still > 1.
 // The instability itself is checked on the nonlinear map: a deviation of 1e-8 s in the hit
 // heights grows by a factor that tends to 1 + 4q per period.
-TEST(JugglerCycleTest, InPhaseCycleIsFoundAndIsUnstable) {
+TEST(JugglerCycleTest, InPhaseCycleIsFoundUnstableAndItsMapIsNotSmooth) {
   const diagrams::TwoBallJuggler juggler(JugglerParams(0.01));
   auto context = juggler.get_diagram().CreateDefaultContext();  // nearly in phase
   LimitCycleFinderOptions options;
@@ -162,12 +162,15 @@ TEST(JugglerCycleTest, InPhaseCycleIsFoundAndIsUnstable) {
   std::unique_ptr<Context> cycle;
   const LimitCycleSummary summary =
       FindLimitCycle(juggler.get_diagram(), *context, options, &cycle);
-  ASSERT_TRUE(summary.converged) << summary.FullReport();
+  // The balls are hit together: a perturbation changes the order of the hits, so the map has
+  // two one-sided Jacobians and no multipliers (docs/limit_cycles.md, the juggler).
+  ASSERT_EQ(summary.termination_type, LimitCycleTermination::kNotSmooth) << summary.FullReport();
+  EXPECT_THAT(summary.message, ::testing::HasSubstr("the perturbed event sequence differs"));
+  EXPECT_EQ(summary.multipliers.size(), 0);
+  ASSERT_NE(cycle, nullptr);
   EXPECT_NEAR(summary.period_sec, 1.0, 1e-9);
   EXPECT_NEAR(summary.fixed_point[1], summary.fixed_point[0], 1e-9);  // equal heights
   EXPECT_NEAR(summary.fixed_point[4], summary.fixed_point[3], 1e-9);  // hit together
-  EXPECT_FALSE(summary.is_stable());
-  EXPECT_GT(summary.spectral_radius, 1.5);
 
   const ReturnMap map(juggler.get_diagram(), JugglerApexSection(),
                       ReturnMapOptions{.simulator = options.simulator,

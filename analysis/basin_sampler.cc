@@ -4,12 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <fstream>
 #include <random>
 #include <sstream>
 #include <thread>
 
 #include "poincare/framework/error.h"
+#include "poincare/framework/output_file.h"
 
 namespace poincare {
 
@@ -192,10 +192,7 @@ std::string BasinResult::ToCsv() const {
 }
 
 void BasinResult::WriteCsv(const std::string& path) const {
-  std::ofstream file(path);
-  POINCARE_THROW_UNLESS(file.good(), "BasinResult::WriteCsv(): cannot open '", path,
-                        "' for writing.");
-  file << ToCsv();
+  WriteTextFile(path, ToCsv(), "BasinResult::WriteCsv()");
 }
 
 JsonValue BasinResult::ToJson() const {

@@ -1,21 +1,9 @@
 #include "poincare/framework/simulation_log.h"
 
-#include <fstream>
-#include <iomanip>
-
 #include "poincare/framework/error.h"
+#include "poincare/framework/output_file.h"
 
 namespace poincare {
-
-namespace {
-std::ofstream OpenForWriting(const std::string& path, const char* function) {
-  std::ofstream out(path);
-  POINCARE_THROW_UNLESS(out.good(), function, ": cannot open '", path,
-                        "' for writing; check that its folder exists and is writable.");
-  out << std::setprecision(17);
-  return out;
-}
-}  // namespace
 
 std::vector<EventRecord> EventLog::Filter(const std::string& guard) const {
   std::vector<EventRecord> result;
@@ -25,7 +13,8 @@ std::vector<EventRecord> EventLog::Filter(const std::string& guard) const {
 }
 
 void EventLog::WriteCsv(const std::string& path) const {
-  std::ofstream out = OpenForWriting(path, "EventLog::WriteCsv()");
+  OutputFile file(path, "EventLog::WriteCsv()");
+  std::ostream& out = file.stream();
   const int n = records_.empty() ? 0 : static_cast<int>(records_[0].state_before.size());
   out << "time_sec,system,guard";
   for (int i = 0; i < n; ++i) out << ",before_" << i;
@@ -37,6 +26,7 @@ void EventLog::WriteCsv(const std::string& path) const {
     for (int i = 0; i < r.state_after.size(); ++i) out << ',' << r.state_after[i];
     out << '\n';
   }
+  file.Commit();
 }
 
 Eigen::VectorXd SignalLog::Column(const std::string& name) const {
@@ -61,7 +51,8 @@ void SignalLog::Add(double time_sec, const Eigen::VectorXd& value) {
 }
 
 void SignalLog::WriteCsv(const std::string& path) const {
-  std::ofstream out = OpenForWriting(path, "SignalLog::WriteCsv()");
+  OutputFile file(path, "SignalLog::WriteCsv()");
+  std::ostream& out = file.stream();
   out << "time_sec";
   for (const auto& n : names_) out << ',' << n;
   out << '\n';
@@ -70,6 +61,7 @@ void SignalLog::WriteCsv(const std::string& path) const {
     for (int c = 0; c < values_[i].size(); ++c) out << ',' << values_[i][c];
     out << '\n';
   }
+  file.Commit();
 }
 
 }  // namespace poincare

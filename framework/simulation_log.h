@@ -29,8 +29,9 @@ class EventLog {
   void Clear() { records_.clear(); }
   /// Events of one guard (by its own name, or "system_path/guard").
   std::vector<EventRecord> Filter(const std::string& guard) const;
-  /// Writes "time_sec,system,guard,before_0..,after_0.." with a header line.
-  /// @throws std::exception if the file cannot be written.
+  /// Writes "time_sec,system,guard,before_0..,after_0.." with a header line, through an
+  /// OutputFile (a failed write leaves no partial file under `path`).
+  /// @throws std::exception if the file cannot be written completely (the message says why).
   void WriteCsv(const std::string& path) const;
 
  private:
@@ -53,7 +54,9 @@ class SignalLog {
     times_.clear();
     values_.clear();
   }
-  /// Writes "time_sec,<names>" then one row per sample.
+  /// Writes "time_sec,<names>" then one row per sample, through an OutputFile (a failed
+  /// write leaves no partial file under `path`).
+  /// @throws std::exception if the file cannot be written completely (the message says why).
   void WriteCsv(const std::string& path) const;
 
  private:

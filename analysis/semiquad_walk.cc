@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <utility>
@@ -10,6 +9,7 @@
 #include "poincare/analysis/gait_check.h"
 #include "poincare/analysis/reduced_dynamics.h"
 #include "poincare/framework/error.h"
+#include "poincare/framework/output_file.h"
 
 namespace poincare {
 
@@ -262,6 +262,10 @@ SemiQuadWalkReport SimulateSemiQuadWalk(const SemiQuadWalkOptions& options) {
     report.step_length_m = advance / n;
     report.step_time_sec = (last_landing_time - first_landing_time) / n;
     report.speed_m_per_s = report.step_length_m / report.step_time_sec;
+  } else {
+    report.step_measures_unavailable = internal::StrCat(
+        "the walk completed ", report.steps_completed, report.steps_completed == 1 ? " step" : " steps",
+        "; step length, step time and speed need two landings of the back foot");
   }
   if (!report.steps.empty()) {
     auto size = [](const SemiQuadStepRecord& r) {
@@ -382,6 +386,9 @@ JsonValue SemiQuadWalkReport::ToJson() const {
       .Set("step_length", step_length_m)
       .Set("step_time", step_time_sec)
       .Set("speed", speed_m_per_s)
+      .Set("step_measures_unavailable", step_measures_unavailable.empty()
+                                            ? JsonValue()
+                                            : JsonValue(step_measures_unavailable))
       .Set("min_normal_force", std::isfinite(min_normal_force_N) ? JsonValue(min_normal_force_N)
                                                                  : JsonValue())
       .Set("min_normal_force_by_mode", by_mode)
@@ -396,8 +403,8 @@ JsonValue SemiQuadWalkReport::ToJson() const {
 void SemiQuadWalkReport::WriteCsv(const std::string& path) const {
   POINCARE_THROW_UNLESS(!samples.empty(), "SemiQuadWalkReport::WriteCsv(): no trajectory was "
                         "recorded; set SemiQuadWalkOptions::record_trajectory.");
-  std::ofstream file(path);
-  POINCARE_THROW_UNLESS(file.good(), "SemiQuadWalkReport::WriteCsv(): cannot write '", path, "'.");
+  OutputFile out(path, "SemiQuadWalkReport::WriteCsv()");
+  std::ostream& file = out.stream();
   const std::vector<std::string> columns = CsvColumns();
   for (std::size_t c = 0; c < columns.size(); ++c) file << (c ? "," : "") << columns[c];
   file << "\n";
@@ -407,6 +414,7 @@ void SemiQuadWalkReport::WriteCsv(const std::string& path) const {
     for (int c = 0; c < samples[i].size(); ++c) file << "," << samples[i][c];
     file << "\n";
   }
+  out.Commit();
 }
 
 LimitCycleFinderOptions MakeSemiQuadStepToStepFinderOptions(const SemiQuadWalker& walker) {

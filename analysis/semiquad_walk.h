@@ -15,6 +15,7 @@
 /// Units: SI (m, s, rad, rad/s, N).
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -100,9 +101,13 @@ struct SemiQuadWalkReport {
   /// One line: the simulator's message, or the fall with its time.
   std::string message = "SimulateSemiQuadWalk() was not called.";
   double final_time_sec{};
-  double step_length_m = -1.0;     ///< mean forward motion of the stance foot per step [m]
-  double step_time_sec = -1.0;     ///< mean time between phase-4 to phase-1 switches [s]
-  double speed_m_per_s = -1.0;     ///< step_length_m / step_time_sec
+  /// The step measures, from the landings: NaN (JSON null) when fewer than two steps were
+  /// completed, with `step_measures_unavailable` saying so.
+  double step_length_m = kNotMeasured;  ///< mean forward motion of the stance foot per step [m]
+  double step_time_sec = kNotMeasured;  ///< mean time between phase-4 to phase-1 switches [s]
+  double speed_m_per_s = kNotMeasured;  ///< step_length_m / step_time_sec
+  /// Empty when the step measures were computed, else why not (one line).
+  std::string step_measures_unavailable;
   double min_normal_force_N{};     ///< the stance (front) foot's, over all modes [N]
   std::array<double, 5> min_normal_force_by_mode_N{};  ///< phases 1-4, double support (front foot)
   /// The rear foot's in the dynamic double support [N] (+inf where not modelled); negative
@@ -111,8 +116,9 @@ struct SemiQuadWalkReport {
   std::array<double, 4> max_abs_integral{};            ///< per phase [rad^2/s^2]
   std::vector<SemiQuadStepRecord> steps;
   /// max |deviation(step k)| / max |deviation(step 1)| over (theta, theta'); <= 1 when the
-  /// deviation does not grow.
-  double deviation_growth = -1.0;
+  /// deviation does not grow; NaN (JSON null) when no step was completed.
+  double deviation_growth = kNotMeasured;
+  static constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
 
   /// The recorded trajectory (record_trajectory): per sample the time, mode, q (5), v (5),
   /// the reference of q2..q5 and its rate (8; in double support the path of q1..q3 and NaN),
@@ -124,7 +130,8 @@ struct SemiQuadWalkReport {
 
   /// {"controller", "motors", "double_support", "steps_requested", "steps_completed",
   /// "fell", "zeno", "fall_reason", "message", "final_time", "step_length", "step_time",
-  /// "speed", "min_normal_force", "min_normal_force_by_mode", "min_rear_normal_force" (null
+  /// "speed" (these three null, with "step_measures_unavailable" saying why, when fewer
+  /// than two steps were completed), "min_normal_force", "min_normal_force_by_mode", "min_rear_normal_force" (null
   /// where not modelled), "max_abs_integral" (phases
   /// 1-4), "deviation_growth", "steps": [{"step", "time", "theta", "thetadot",
   /// "theta_deviation", "thetadot_deviation"}]}.

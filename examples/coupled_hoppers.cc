@@ -13,6 +13,7 @@
 #include "hybrid_example_flags.h"
 #include "poincare/diagrams/coupled_hoppers.h"
 #include "poincare/framework/json_writer.h"
+#include "poincare/framework/output_file.h"
 
 namespace poincare::examples {
 namespace {
@@ -84,9 +85,8 @@ int DoMain(int argc, char** argv) {
   const int to_1e6 = CoupledHoppers::CountHopsToPhaseTolerance(result, 1e-6);
 
   if (flags.Has("csv")) {
-    std::ofstream csv(flags.GetString("csv"));
-    if (!csv) throw std::runtime_error("cannot write '" + flags.GetString("csv") + "'");
-    csv.precision(17);
+    OutputFile file(flags.GetString("csv"), "--csv");
+    std::ostream& csv = file.stream();
     csv << "hop,time_sec,phase_difference,bottom_height_1,bottom_height_2,period_1_sec,"
            "set_point_1\n";
     for (int n = 0; n < hops; ++n) {
@@ -94,33 +94,32 @@ int DoMain(int argc, char** argv) {
       csv << n << ',' << h.time_sec << ',' << h.phase_difference << ',' << h.bottom_height_1
           << ',' << h.bottom_height_2 << ',' << h.period_1 << ',' << h.set_point_1 << '\n';
     }
+
+    file.Commit();
   }
   if (flags.Has("plot")) {
-    const auto dir = std::filesystem::temp_directory_path();
-    const std::string heights = (dir / "coupled_hoppers_x.dat").string();
-    const std::string phases = (dir / "coupled_hoppers_phi.dat").string();
+    const TemporaryFile heights(TemporaryFolder(), ".dat"), phases(TemporaryFolder(), ".dat");
     {
-      std::ofstream o(heights);
+      std::ofstream o(heights.path());
       const SignalLog& log = simulator.get_state_log();
       for (int i = 0; i < log.num_samples(); ++i)
         o << log.times()[i] << ' ' << log.sample(i)[0] << ' ' << log.sample(i)[2] << '\n';
-      std::ofstream p(phases);
+      std::ofstream p(phases.path());
       for (int n = 0; n < hops; ++n)
         p << n << ' ' << result[n].phase_difference << ' ' << std::abs(result[n].phase_difference - 0.5)
           << '\n';
     }
-    RunGnuplot("set terminal pngcairo size 1200,800\nset output '" + flags.GetString("plot") +
-                   "'\nset multiplot layout 2,1\nset title 'two hoppers, omega = 6, beta = 0.1, "
+    RunGnuplot(flags.GetString("plot"),
+               "set multiplot layout 2,1\nset title 'two hoppers, omega = 6, beta = 0.1, "
                    "k_b = " + std::to_string(params.k_b) + ", k_s = " + std::to_string(params.k_s) +
-                   "'\nset xlabel 't [s]'\nset ylabel 'x [m]'\nplot '" + heights +
-                   "' u 1:2 w l t 'hopper 1', '' u 1:3 w l t 'hopper 2'\n"
+                   "'\nset xlabel 't [s]'\nset ylabel 'x [m]'\nplot " + GnuplotQuote(heights.path()) +
+                   " u 1:2 w l t 'hopper 1', '' u 1:3 w l t 'hopper 2'\n"
                    "set title 'phase difference at hopper 1 bottoms'\nset xlabel 'hop'\n"
                    "set ylabel 'phi_2'\nset y2label '|phi_2 - 1/2|'\nset logscale y2\n"
-                   "set ytics nomirror\nset y2tics\nplot '" + phases + "' u 1:2 w lp t 'phi_2', '' u "
-                   "1:3 axes x1y2 w l t '|phi_2 - 1/2|'\nunset multiplot\n",
-               (dir / "coupled_hoppers.gp").string());
-    std::remove(heights.c_str());
-    std::remove(phases.c_str());
+                   "set ytics nomirror\nset y2tics\nplot " + GnuplotQuote(phases.path()) +
+                   " u 1:2 w lp t 'phi_2', '' u 1:3 axes x1y2 w l t '|phi_2 - 1/2|'\n"
+                   "unset multiplot\n",
+               1200, 800);
   }
   if (flags.Has("json")) {
     JsonValue report = JsonValue::Object();

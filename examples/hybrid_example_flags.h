@@ -1,14 +1,15 @@
 #pragma once
 // Shared by the seed-000 examples (single_hopper, coupled_hoppers, juggler): a small
-// command-line parser whose errors are one line, and a gnuplot runner.
+// command-line parser whose errors are one line, and the gnuplot runner of gnuplot_runner.h.
 
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "gnuplot_runner.h"
 
 namespace poincare::examples {
 
@@ -84,22 +85,14 @@ class Flags {
   std::map<std::string, std::string> values_;
 };
 
-/// Runs gnuplot on `script` if it is installed; returns false (and says so on stderr) if
-/// it is not or it fails.
-inline bool RunGnuplot(const std::string& script, const std::string& script_path) {
-  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
-    std::fprintf(stderr, "gnuplot is not installed (Debian: gnuplot-nox); no plot written.\n");
-    return false;
-  }
-  {
-    std::ofstream out(script_path);
-    if (!out) throw std::runtime_error("cannot write the gnuplot script '" + script_path + "'");
-    out << script;
-  }
-  const int rc = std::system(("gnuplot '" + script_path + "'").c_str());
-  std::remove(script_path.c_str());
-  if (rc != 0) std::fprintf(stderr, "gnuplot failed on '%s'.\n", script_path.c_str());
-  return rc == 0;
+/// Draws `commands` (a gnuplot script without `set terminal` and `set output`; every file
+/// name in it quoted with GnuplotQuote()) into `output`, whose extension chooses the format
+/// (gnuplot_runner.h). Returns false, saying why on stderr, if it could not.
+inline bool RunGnuplot(const std::string& output, const std::string& commands, int width,
+                       int height) {
+  const std::string why = PlotWithGnuplot(output, commands, width, height);
+  if (!why.empty()) std::fprintf(stderr, "--plot %s: %s; no plot written.\n", output.c_str(), why.c_str());
+  return why.empty();
 }
 
 }  // namespace poincare::examples

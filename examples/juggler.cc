@@ -14,6 +14,7 @@
 #include "hybrid_example_flags.h"
 #include "poincare/diagrams/two_ball_juggler.h"
 #include "poincare/framework/json_writer.h"
+#include "poincare/framework/output_file.h"
 
 namespace poincare::examples {
 namespace {
@@ -67,35 +68,33 @@ int DoMain(int argc, char** argv) {
   const int to_1e3 = CountToTolerance(hits, 1e-3), to_1e6 = CountToTolerance(hits, 1e-6);
 
   if (flags.Has("csv")) {
-    std::ofstream csv(flags.GetString("csv"));
-    if (!csv) throw std::runtime_error("cannot write '" + flags.GetString("csv") + "'");
-    csv.precision(17);
+    OutputFile file(flags.GetString("csv"), "--csv");
+    std::ostream& csv = file.stream();
     csv << "hit,time_sec,phase_difference,phase_velocity_1,phase_velocity_2\n";
     for (int n = 0; n < num_hits; ++n)
       csv << n << ',' << hits[n].time_sec << ',' << hits[n].phase_difference << ','
           << hits[n].phase_velocity_1 << ',' << hits[n].phase_velocity_2 << '\n';
+
+    file.Commit();
   }
   if (flags.Has("plot")) {
-    const auto dir = std::filesystem::temp_directory_path();
-    const std::string heights = (dir / "juggler_b.dat").string();
-    const std::string phases = (dir / "juggler_phi.dat").string();
+    const TemporaryFile heights(TemporaryFolder(), ".dat"), phases(TemporaryFolder(), ".dat");
     {
-      std::ofstream o(heights);
+      std::ofstream o(heights.path());
       const SignalLog& log = simulator.get_state_log();
       for (int i = 0; i < log.num_samples(); ++i)
         o << log.times()[i] << ' ' << log.sample(i)[0] << ' ' << log.sample(i)[2] << '\n';
-      std::ofstream p(phases);
+      std::ofstream p(phases.path());
       for (int n = 0; n < num_hits; ++n) p << n << ' ' << hits[n].phase_difference << '\n';
     }
-    RunGnuplot("set terminal pngcairo size 1200,800\nset output '" + flags.GetString("plot") +
-                   "'\nset multiplot layout 2,1\nset title 'two balls, one paddle (section 2.2)'\n"
-                   "set xlabel 't [s]'\nset ylabel 'b [m]'\nplot '" + heights +
-                   "' u 1:2 w l t 'ball 1', '' u 1:3 w l t 'ball 2'\nset title 'phase of ball 2 "
+    RunGnuplot(flags.GetString("plot"),
+               "set multiplot layout 2,1\nset title 'two balls, one paddle (section 2.2)'\n"
+                   "set xlabel 't [s]'\nset ylabel 'b [m]'\nplot " + GnuplotQuote(heights.path()) +
+                   " u 1:2 w l t 'ball 1', '' u 1:3 w l t 'ball 2'\nset title 'phase of ball 2 "
                    "at the hits of ball 1 (x of map 10)'\nset xlabel 'hit'\nset ylabel 'phi_2'\n"
-                   "set yrange [0:1]\nplot '" + phases + "' w lp notitle\nunset multiplot\n",
-               (dir / "juggler.gp").string());
-    std::remove(heights.c_str());
-    std::remove(phases.c_str());
+                   "set yrange [0:1]\nplot " + GnuplotQuote(phases.path()) +
+                   " w lp notitle\nunset multiplot\n",
+               1200, 800);
   }
   const auto& last = hits.back();
   if (flags.Has("json")) {

@@ -126,20 +126,20 @@ int DoMain(int argc, char** argv) {
     }
     WriteTransverseHistory(*study, SemiQuadTransverseControl::kTransverseLqr, prefix + "_lqr.dat");
     WriteTransverseHistory(*study, SemiQuadTransverseControl::kPdOnY, prefix + "_pd.dat");
-    RunGnuplot("set terminal pngcairo size 900,500\nset output '" + prefix +
-                   "_gains.png'\nset logscale y\nset xlabel 't [s]'\nset ylabel 'norm of K "
-                   "columns'\nset title 'SemiQuad periodic LQR gains K(t), v = K x_perp'\nplot '" +
-                   prefix + "_gains.dat' u 1:2 w l t 'K_I', '' u 1:3 w l t 'K_y', '' u 1:4 w l t "
-                   "\"K_y'\"\n",
-               prefix + "_gains.gp");
-    RunGnuplot("set terminal pngcairo size 900,500\nset output '" + prefix +
-                   "_x_perp.png'\nset logscale y\nset xlabel 't [s]'\nset ylabel '|I|, max|y|'\n"
-                   "set title 'SemiQuad after a push in phase 4 (velocities x 0.5)'\nplot '" +
-                   prefix + "_lqr.dat' u 1:($2+1e-12) w l t '|I| transverse LQR', '' u "
-                   "1:($3+1e-12) w l t 'max|y| transverse LQR', '" + prefix +
-                   "_pd.dat' u 1:($2+1e-12) w l t '|I| PD on y', '' u 1:($3+1e-12) w l t "
-                   "'max|y| PD on y'\n",
-               prefix + "_x_perp.gp");
+    RunGnuplot(prefix + "_gains.png",
+               "set logscale y\nset xlabel 't [s]'\nset ylabel 'norm of K "
+                   "columns'\nset title 'SemiQuad periodic LQR gains K(t), v = K x_perp'\nplot " +
+                   GnuplotQuote(prefix + "_gains.dat") + " u 1:2 w l t 'K_I', '' u 1:3 w l t "
+                   "'K_y', '' u 1:4 w l t \"K_y'\"\n",
+               900, 500);
+    RunGnuplot(prefix + "_x_perp.png",
+               "set logscale y\nset xlabel 't [s]'\nset ylabel '|I|, max|y|'\n"
+                   "set title 'SemiQuad after a push in phase 4 (velocities x 0.5)'\nplot " +
+                   GnuplotQuote(prefix + "_lqr.dat") + " u 1:($2+1e-12) w l t '|I| transverse LQR', "
+                   "'' u 1:($3+1e-12) w l t 'max|y| transverse LQR', " +
+                   GnuplotQuote(prefix + "_pd.dat") + " u 1:($2+1e-12) w l t '|I| PD on y', '' u "
+                   "1:($3+1e-12) w l t 'max|y| PD on y'\n",
+               900, 500);
   }
 
   if (flags.Has("json")) {

@@ -8,9 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "hybrid_example_flags.h"
 #include "poincare/framework/json_writer.h"
+#include "poincare/framework/output_file.h"
 #include "poincare/framework/simulator.h"
 #include "poincare/models/vertical_hopper.h"
 
@@ -59,12 +61,11 @@ int DoMain(int argc, char** argv) {
   }
   double map_error = 0.0, period_error = 0.0;
   JsonValue bottoms_json = JsonValue::Array(), periods_json = JsonValue::Array();
-  std::ofstream csv;
+  std::optional<OutputFile> csv;
   if (flags.Has("csv")) {
-    csv.open(flags.GetString("csv"));
-    if (!csv) throw std::runtime_error("cannot write '" + flags.GetString("csv") + "'");
-    csv << "hop,bottom_time_sec,bottom_height,next_bottom,f_of_bottom,period_sec,s_of_bottom\n";
-    csv.precision(17);
+    csv.emplace(flags.GetString("csv"), "--csv");
+    csv->stream() << "hop,bottom_time_sec,bottom_height,next_bottom,f_of_bottom,period_sec,"
+                     "s_of_bottom\n";
   }
   for (int n = 0; n < hops; ++n) {
     const double f = (1.0 - k_b) * bottoms[n] / (1.0 - bottoms[n]);  // eq. (13)
@@ -74,38 +75,36 @@ int DoMain(int argc, char** argv) {
     period_error = std::max(period_error, std::abs(period - s));
     bottoms_json.Append(bottoms[n]);
     periods_json.Append(period);
-    if (csv.is_open())
-      csv << n << ',' << times[n] << ',' << bottoms[n] << ',' << bottoms[n + 1] << ',' << f << ','
-          << period << ',' << s << '\n';
+    if (csv)
+      csv->stream() << n << ',' << times[n] << ',' << bottoms[n] << ',' << bottoms[n + 1] << ','
+                    << f << ',' << period << ',' << s << '\n';
   }
+  if (csv) csv->Commit();
   if (flags.Has("plot")) {
     const std::string png = flags.GetString("plot");
-    const auto dir = std::filesystem::temp_directory_path();
-    const std::string orbit = (dir / "single_hopper_orbit.dat").string();
-    const std::string cobweb = (dir / "single_hopper_cobweb.dat").string();
+    const TemporaryFile orbit(TemporaryFolder(), ".dat"), cobweb(TemporaryFolder(), ".dat");
     {
-      std::ofstream o(orbit);
+      std::ofstream o(orbit.path());
       const SignalLog& log = simulator.get_state_log();
       for (int i = 0; i < log.num_samples(); ++i)
         o << log.sample(i)[0] << ' ' << log.sample(i)[1] << '\n';
-      std::ofstream c(cobweb);
+      std::ofstream c(cobweb.path());
       for (int n = 0; n < hops; ++n)
         c << bottoms[n] << ' ' << bottoms[n] << '\n'
           << bottoms[n] << ' ' << bottoms[n + 1] << '\n';
     }
     const double lo = std::min(x0, k_b) * 1.2;
-    RunGnuplot(
-        "set terminal pngcairo size 1200,500\nset output '" + png + "'\nset multiplot layout 1,2\n"
+    RunGnuplot(png,
+        "set multiplot layout 1,2\n"
         "set title 'orbit (omega = 6, beta = 0.1, k_b = " + std::to_string(k_b) + ")'\n"
-        "set xlabel 'x [m]'\nset ylabel \"x' [m/s]\"\nplot '" + orbit + "' w l notitle\n"
+        "set xlabel 'x [m]'\nset ylabel \"x' [m/s]\"\nplot " + GnuplotQuote(orbit.path()) +
+            " w l notitle\n"
         "set title 'return map f(x_b) = (1 - k_b) x_b / (1 - x_b), eq. (13)'\n"
         "set xlabel 'x_b [m]'\nset ylabel 'f(x_b) [m]'\nset xrange [" + std::to_string(lo) +
             ":0]\nset yrange [" + std::to_string(lo) + ":0]\nk=" + std::to_string(k_b) +
-            "\nplot (1-k)*x/(1-x) t 'f', x t 'identity' dt 2, '" + cobweb +
-            "' w l t 'iterates'\nunset multiplot\n",
-        (dir / "single_hopper.gp").string());
-    std::remove(orbit.c_str());
-    std::remove(cobweb.c_str());
+            "\nplot (1-k)*x/(1-x) t 'f', x t 'identity' dt 2, " + GnuplotQuote(cobweb.path()) +
+            " w l t 'iterates'\nunset multiplot\n",
+        1200, 500);
   }
   if (flags.Has("json")) {
     JsonValue report = JsonValue::Object();

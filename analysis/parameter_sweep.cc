@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <fstream>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -12,6 +11,7 @@
 #include "poincare/analysis/system_paths.h"
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
+#include "poincare/framework/output_file.h"
 
 namespace poincare {
 
@@ -33,6 +33,10 @@ bool ParameterSweepOptions::IsValid(std::string* why) const {
     return false;
   };
   if (axes.empty()) return fail("axes is empty; add at least one SweepAxis.");
+  double num_points = 1.0;  // in double: four axes of 1e5 values overflow a long long
+  for (const SweepAxis& axis : axes) num_points *= static_cast<double>(axis.values.size());
+  if (num_points > 1e12)
+    return fail(internal::StrCat("axes make a grid of ", num_points, " points; at most 1e12."));
   for (const SweepAxis& axis : axes) {
     if (axis.values.empty()) return fail("axis '" + axis.name + "' has no values.");
     for (double v : axis.values)
@@ -167,9 +171,14 @@ ParameterSweepResult SweepParameters(const System& system, const Context& templa
   // The cycle context of each converged point (for the repair passes below).
   std::vector<std::unique_ptr<Context>> cycles(total);
   // Solves grid point k, starting from (and updating) the previous cycle.
+  auto stop_requested = [&options]() {
+    return options.stop != nullptr && options.stop->load(std::memory_order_relaxed);
+  };
   auto solve_point = [&](long long k, std::unique_ptr<Context>* previous_cycle,
                          Eigen::VectorXd* previous_point) {
+    if (stop_requested()) return;
     SweepPoint& point = result.points[k];
+    point.computed = true;
     try {
       if (options.mode == SweepMode::kSimulation) {
         std::unique_ptr<Context> context = template_context.Clone();
@@ -250,7 +259,7 @@ ParameterSweepResult SweepParameters(const System& system, const Context& templa
   // Repair: a point that failed next to a converged neighbour (a chunk that started badly, the
   // points before the first cycle found) is solved again from the neighbour's cycle, forwards
   // and then backwards, one at a time.
-  if (options.continuation && options.mode == SweepMode::kLimitCycle) {
+  if (options.continuation && options.mode == SweepMode::kLimitCycle && !stop_requested()) {
     auto repair = [&](long long k, long long from) {
       if (result.points[k].summary.converged || !cycles[from]) return;
       std::unique_ptr<Context> cycle = cycles[from]->Clone();
@@ -266,9 +275,14 @@ ParameterSweepResult SweepParameters(const System& system, const Context& templa
     if (options.mode == SweepMode::kLimitCycle && result.state_names.empty() &&
         !p.summary.coordinate_names.empty())
       result.state_names = p.summary.coordinate_names;
+  result.stopped = result.num_computed() < total;
   result.wall_time_in_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
+}
+
+long long ParameterSweepResult::num_computed() const {
+  return std::count_if(points.begin(), points.end(), [](const SweepPoint& p) { return p.computed; });
 }
 
 std::string ParameterSweepResult::ToCsv() const {
@@ -289,6 +303,7 @@ std::string ParameterSweepResult::ToCsv() const {
   }
   out << ",message\n";
   for (const SweepPoint& p : points) {
+    if (!p.computed) continue;
     for (double v : p.values) out << v << ",";
     if (mode == SweepMode::kLimitCycle) {
       const LimitCycleSummary& s = p.summary;
@@ -327,12 +342,7 @@ std::string ParameterSweepResult::ToCsv() const {
 }
 
 void ParameterSweepResult::WriteCsv(const std::string& path) const {
-  std::ofstream file(path);
-  POINCARE_THROW_UNLESS(file.good(), "ParameterSweepResult::WriteCsv(): cannot open '", path,
-                        "' for writing.");
-  file << ToCsv();
-  POINCARE_THROW_UNLESS(file.good(), "ParameterSweepResult::WriteCsv(): writing '", path,
-                        "' failed.");
+  WriteTextFile(path, ToCsv(), "ParameterSweepResult::WriteCsv()");
 }
 
 JsonValue ParameterSweepResult::ToJson() const {
@@ -342,10 +352,12 @@ JsonValue ParameterSweepResult::ToJson() const {
   out.Set("mode", mode == SweepMode::kLimitCycle ? "limit-cycle" : "simulation")
       .Set("axes", axes)
       .Set("threads", num_threads)
-      .Set("wall_time_sec", wall_time_in_seconds);
+      .Set("wall_time_sec", wall_time_in_seconds)
+      .Set("stopped", stopped);
   if (!error.empty()) out.Set("error", error);
   JsonValue list = JsonValue::Array();
   for (const SweepPoint& p : points) {
+    if (!p.computed) continue;
     JsonValue values = JsonValue::Array();
     for (double v : p.values) values.Append(v);
     JsonValue item = mode == SweepMode::kLimitCycle ? LimitCycleSummaryToJson(p.summary)

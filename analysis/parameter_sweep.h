@@ -23,6 +23,7 @@
 /// Cost: one FindLimitCycle() (or one simulation of duration_sec) per grid point, divided over
 /// the threads. Units: SI.
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -67,6 +68,10 @@ struct ParameterSweepOptions {
   SimulatorOptions simulator{};
   /// Threads; 0 uses std::thread::hardware_concurrency().
   int num_threads = 0;
+  /// Optional: when it becomes true (a signal handler may set it), no further point is
+  /// started; the points in progress finish, and the result has `stopped` set and keeps
+  /// every point computed so far (SweepPoint::computed). Not owned.
+  const std::atomic<bool>* stop = nullptr;
 
   bool IsValid(std::string* why) const;
 };
@@ -74,6 +79,8 @@ struct ParameterSweepOptions {
 /// The result at one grid point.
 struct SweepPoint {
   std::vector<double> values;  ///< One per axis.
+  /// False for a point the sweep did not reach (it was stopped first).
+  bool computed = false;
   /// kLimitCycle: the finder's summary.
   LimitCycleSummary summary;
   /// kSimulation: whether the run reached duration_sec, its message, and the final
@@ -95,17 +102,23 @@ struct ParameterSweepResult {
   /// A failure of the sweep as a whole (an axis that does not resolve, invalid options);
   /// empty when the points were computed (each point has its own status).
   std::string error;
+  /// The sweep was stopped (ParameterSweepOptions::stop) before every point was computed.
+  bool stopped = false;
 
   bool succeeded() const { return error.empty(); }
+  /// The points computed (all of them unless `stopped`).
+  long long num_computed() const;
   /// The table as CSV: one header line, then one row per point. kLimitCycle columns: the
   /// axes, converged, termination, period_sec, residual_norm, spectral_radius, stable,
   /// iterations, simulations, mu<i>_re, mu<i>_im, |mu<i>| for each multiplier, the fixed
   /// point's coordinates, message. kSimulation: the axes, succeeded, end_time_sec, the final
-  /// state, message.
+  /// state, message. Only computed points have a row.
   std::string ToCsv() const;
-  /// @throws std::exception if the file cannot be written.
+  /// Writes ToCsv() through an OutputFile (a failed write leaves no partial file).
+  /// @throws std::exception if the file cannot be written completely.
   void WriteCsv(const std::string& path) const;
-  /// {"mode", "axes", "threads", "wall_time_sec", "points": [{"values", "converged", ...}]}.
+  /// {"mode", "axes", "threads", "wall_time_sec", "stopped", "points": [{"values",
+  /// "converged", ...}]}, the computed points only.
   JsonValue ToJson() const;
 };
 

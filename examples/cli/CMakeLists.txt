@@ -12,11 +12,13 @@ target_link_libraries(poincare PRIVATE poincare_cli)
 # tests/analysis/cli_test.cc tests the library and runs the executable; the test target is
 # made later (tests/ comes after examples/), so the link is added once the top level is done.
 function(_poincare_cli_link_test)
-  if(TARGET analysis_cli_test)
-    target_link_libraries(analysis_cli_test PRIVATE poincare_cli)
-    target_compile_definitions(analysis_cli_test PRIVATE POINCARE_HAVE_CLI
-                               POINCARE_CLI_PATH="$<TARGET_FILE:poincare>")
-    add_dependencies(analysis_cli_test poincare)
-  endif()
+  foreach(test IN ITEMS analysis_cli_test analysis_cli_outputs_test analysis_cli_fuzz_test)
+    if(TARGET ${test})
+      target_link_libraries(${test} PRIVATE poincare_cli)
+      target_compile_definitions(${test} PRIVATE POINCARE_HAVE_CLI
+                                 POINCARE_CLI_PATH="$<TARGET_FILE:poincare>")
+      add_dependencies(${test} poincare)
+    endif()
+  endforeach()
 endfunction()
 cmake_language(DEFER DIRECTORY "${PROJECT_SOURCE_DIR}" CALL _poincare_cli_link_test)

@@ -10,6 +10,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "../gnuplot_runner.h"
 #include "cli.h"
 #include "poincare/analysis/coupled_hoppers_section.h"
 #include "poincare/analysis/parameter_sweep.h"
@@ -93,6 +94,104 @@ Eigen::VectorXcd SortedByMagnitude(Eigen::VectorXcd v) {
 }
 
 
+// The field's rebound R(phi) = kappa1 - 2 pi kappa2 sin(2 pi phi) (docs/seeds/
+// klavins_koditschek.md, section 3) is the phase velocity a ball gets at its hit, and the
+// paddle sends it up at g / (2 R): R must stay > 0 for every phase, 2 pi |kappa2| < kappa1.
+// With R <= 0 the "rebound" sends the ball down through the paddle.
+std::string CheckJugglingField(const ParameterValues& v) {
+  const double kappa1 = v.at("kappa1"), kappa2 = v.at("kappa2");
+  if (2.0 * kPi * std::abs(kappa2) < kappa1) return "";
+  std::ostringstream why;
+  why.precision(6);
+  why << "kappa2 = " << kappa2 << " is too large for kappa1 = " << kappa1
+      << ": the rebound's phase velocity kappa1 - 2 pi kappa2 sin(2 pi phi) must stay > 0, "
+      << "so |kappa2| < kappa1 / (2 pi) = " << kappa1 / (2.0 * kPi);
+  return why.str();
+}
+
+// The coupled hoppers' set-point reset k_b - k_s sin(2 pi phi) must stay below 1 m (the
+// thrust law's 1 - x_b): kb + |ks| < 1 (diagrams::CoupledHoppers checks the same).
+std::string CheckHopperCoupling(const ParameterValues& v) {
+  const double kb = v.at("kb"), ks = v.at("ks");
+  if (kb + std::abs(ks) < 1.0) return "";
+  std::ostringstream why;
+  why.precision(6);
+  why << "kb + |ks| = " << kb + std::abs(ks) << " must be < 1 (the set-point reset kb - ks "
+      << "sin(2 pi phi) must stay below the thrust law's 1 m)";
+  return why.str();
+}
+
+// The hopper `path` at the end of a run: in flight its leg must be above the touchdown
+// height x = 0, and on the ground (compression, decompression) at or below it; otherwise a
+// touchdown or a lift-off was missed and the body went through the surface.
+std::string CheckHopperFinalState(const System& root, const Context& context,
+                                  const std::string& path) {
+  const LeafLocator leaf = FindLeaf(root, path);
+  const LeafContext& c = context.get_leaf_context(leaf.leaf_index);
+  const int mode = static_cast<int>(c.get_discrete_state(0)[0]);
+  const double x = c.get_continuous_state()[0];
+  constexpr double kTolerance = 1e-6;  // [m], far above the event isolation's
+  const bool flight = mode == models::VerticalHopper::kFlight;
+  if (std::isfinite(x) && (flight ? x >= -kTolerance : x <= kTolerance)) return "";
+  std::ostringstream why;
+  why.precision(6);
+  why << path << " ends " << (flight ? "in flight" : "on the ground") << " at x = " << x
+      << " m, " << (flight ? "below" : "above") << " the touchdown height x = 0: a "
+      << (flight ? "touchdown" : "lift-off") << " was missed";
+  return why.str();
+}
+
+}  // namespace
+
+std::string FindBallBelowPaddle(const SignalLog& log) {
+  constexpr double kTolerance = 1e-6;  // [m], far above the impact's isolation error
+  const std::vector<std::string>& names = log.column_names();
+  for (size_t c = 0; c < names.size(); ++c) {
+    const std::string& name = names[c];
+    if (name.size() < 2 || name.compare(name.size() - 2, 2, "/b") != 0) continue;
+    for (int i = 0; i < log.num_samples(); ++i) {
+      const double b = log.sample(i)[static_cast<int>(c)];
+      if (std::isfinite(b) && b >= -kTolerance) continue;
+      const double last = log.sample(log.num_samples() - 1)[static_cast<int>(c)];
+      std::ostringstream why;
+      why.precision(6);
+      why << name.substr(0, name.size() - 2) << " went below the paddle (b = 0, where it "
+          << "should bounce) at t = " << log.times()[i] << " s and ends at b = " << last
+          << " m: an impact was missed";
+      return why.str();
+    }
+  }
+  return "";
+}
+
+namespace {
+
+// simulate's `duration` [s]: at most what keeps the run's log within kMaxLogBytes
+// (MaxLoggedDuration(), cli.h) for `num_logged` values at `samples_per_second`, the rate the
+// diagram logs at its defaults (measured: the run's CSV rows over its duration; below).
+ParameterSpec DurationParameter(double default_sec, int num_logged, double samples_per_second) {
+  // Two significant digits, rounded down, so that `list` and the message show the limit.
+  double max = MaxLoggedDuration(num_logged, samples_per_second);
+  const double scale = std::pow(10.0, std::floor(std::log10(max)) - 1.0);
+  max = std::floor(max / scale) * scale;
+  return {.name = "duration", .default_value = default_sec,
+          .description = "simulate: length of the run [s]", .min = 0.0, .max = max,
+          .min_open = true, .sweepable = false};
+}
+// The same for a map, one sample per iteration.
+ParameterSpec MapDurationParameter(double default_iterations, int num_logged) {
+  ParameterSpec spec = DurationParameter(default_iterations, num_logged, 1.0);
+  spec.description = "simulate: number of iterations [s, one per second]";
+  return spec;
+}
+// Samples per simulated second at the defaults, measured: `poincare simulate NAME --set
+// duration=100 --csv F` writes 9421 rows (single-hopper), 14029 (coupled-hoppers), 1001
+// (juggler) and 10927 (van-der-pol).
+constexpr double kSingleHopperSamplesPerSecond = 94.2;
+constexpr double kCoupledHoppersSamplesPerSecond = 140.3;
+constexpr double kJugglerSamplesPerSecond = 10.0;
+constexpr double kVanDerPolSamplesPerSecond = 109.3;
+
 // ------------------------------------------------------------------------------------------
 class SingleHopperModel final : public ModelBase {
  public:
@@ -120,6 +219,9 @@ class SingleHopperModel final : public ModelBase {
         .AddDiscreteCoordinate("hopper", 1, 3);
     o.warmup_crossings = 1;
     return o;
+  }
+  std::string CheckRun(const SignalLog&, const Context& final_context) const final {
+    return CheckHopperFinalState(*diagram_, final_context, "hopper");
   }
   void AddCycleReport(const LimitCycleSummary&, std::ostream* out, JsonValue* json) const final {
     const models::HopperParams p{.omega = params_.omega, .beta = params_.beta};
@@ -163,9 +265,7 @@ void RegisterSingleHopper(DiagramRegistry* registry) {
                       {.name = "height", .default_value = 1.0,
                        .description = "initial height, at rest [m]", .min = 0.0,
                        .min_open = true, .sweepable = false},
-                      {.name = "duration", .default_value = 20.0,
-                       .description = "simulate: length of the run [s]", .min = 0.0,
-                       .min_open = true, .sweepable = false}}),
+                      DurationParameter(20.0, 2, kSingleHopperSamplesPerSecond)}),
        .make = [](const ParameterValues& v) { return std::make_unique<SingleHopperModel>(v); }});
 }
 
@@ -188,6 +288,13 @@ class CoupledHoppersModel final : public ModelBase {
   const System& get_system() const final { return hoppers_->get_diagram(); }
   std::unique_ptr<Context> MakeContext() const final {
     return hoppers_->get_diagram().CreateDefaultContext();
+  }
+  std::string CheckRun(const SignalLog&, const Context& final_context) const final {
+    for (const char* hopper : {"hopper1", "hopper2"}) {
+      const std::string why = CheckHopperFinalState(get_system(), final_context, hopper);
+      if (!why.empty()) return why;
+    }
+    return "";
   }
   LimitCycleFinderOptions MakeFinderOptions() const final {
     LimitCycleFinderOptions o;
@@ -238,16 +345,17 @@ void RegisterCoupledHoppers(DiagramRegistry* registry) {
        .parameters = Concat(HopperParameters(-2.0, "desired bottom k_b [m]"), {
                       {.name = "ks", .default_value = 0.1,
                        .description = "synchronization gain k_s [m]; kb + |ks| < 1"},
-                      {.name = "duration", .default_value = 30.0,
-                       .description = "simulate: length of the run [s]", .min = 0.0,
-                       .min_open = true, .sweepable = false}}),
-       .make = [](const ParameterValues& v) { return std::make_unique<CoupledHoppersModel>(v); }});
+                      DurationParameter(30.0, 4, kCoupledHoppersSamplesPerSecond)}),
+       .make = [](const ParameterValues& v) { return std::make_unique<CoupledHoppersModel>(v); },
+       .check = CheckHopperCoupling});
 }
 
 // ------------------------------------------------------------------------------------------
 class JugglerModel final : public ModelBase {
  public:
   explicit JugglerModel(const ParameterValues& v) : phase_(v.at("phase")) {
+    const std::string why = CheckJugglingField(v);
+    POINCARE_THROW_UNLESS(why.empty(), why);
     diagrams::TwoBallJuggler::Params p;
     p.kappa_1 = v.at("kappa1");
     p.kappa_2 = v.at("kappa2");
@@ -266,6 +374,9 @@ class JugglerModel final : public ModelBase {
                                {.height = v0 * t - 0.5 * p.gravity * t * t,
                                 .velocity = v0 - p.gravity * t});
     return context;
+  }
+  std::string CheckRun(const SignalLog& state_log, const Context&) const final {
+    return FindBallBelowPaddle(state_log);
   }
   LimitCycleFinderOptions MakeFinderOptions() const final {
     LimitCycleFinderOptions o;
@@ -315,10 +426,9 @@ void RegisterJuggler(DiagramRegistry* registry) {
                       {.name = "phase", .default_value = 0.4,
                        .description = "initial phase of ball 2 when ball 1 is hit [-]",
                        .min = 0.0, .max = 1.0, .max_open = true, .sweepable = false},
-                      {.name = "duration", .default_value = 20.0,
-                       .description = "simulate: length of the run [s]", .min = 0.0,
-                       .min_open = true, .sweepable = false}},
-       .make = [](const ParameterValues& v) { return std::make_unique<JugglerModel>(v); }});
+                      DurationParameter(20.0, 4, kJugglerSamplesPerSecond)},
+       .make = [](const ParameterValues& v) { return std::make_unique<JugglerModel>(v); },
+       .check = CheckJugglingField});
 }
 
 // ------------------------------------------------------------------------------------------
@@ -378,17 +488,18 @@ void RegisterHopperMap(DiagramRegistry* registry) {
                        .description = "synchronization gain k_s [m]"},
                       {.name = "exact", .default_value = 0.0,
                        .description = "1: the exact 5-D map instead of (17)", .min = 0.0,
-                       .max = 1.0, .sweepable = false},
-                      {.name = "duration", .default_value = 30.0,
-                       .description = "simulate: number of iterations [s, one per second]",
-                       .min = 0.0, .min_open = true, .sweepable = false}}),
-       .make = [](const ParameterValues& v) { return std::make_unique<HopperMapModel>(v); }});
+                       .max = 1.0, .sweepable = false, .integer = true},
+                      MapDurationParameter(30.0, 5)}),
+       .make = [](const ParameterValues& v) { return std::make_unique<HopperMapModel>(v); },
+       .check = CheckHopperCoupling});
 }
 
 // ------------------------------------------------------------------------------------------
 class JugglerMapModel final : public ModelBase {
  public:
   explicit JugglerMapModel(const ParameterValues& v) {
+    const std::string why = CheckJugglingField(v);
+    POINCARE_THROW_UNLESS(why.empty(), why);
     params_.field = {.kappa1 = v.at("kappa1"), .kappa2 = v.at("kappa2")};
     map_ = std::make_unique<models::JugglerReturnMapSystem>(params_);
     map_->set_name("map");
@@ -429,10 +540,9 @@ void RegisterJugglerMap(DiagramRegistry* registry) {
                        .min_open = true},
                       {.name = "kappa2", .default_value = 0.01,
                        .description = "field gain [1/s]"},
-                      {.name = "duration", .default_value = 30.0,
-                       .description = "simulate: number of iterations [s, one per second]",
-                       .min = 0.0, .min_open = true, .sweepable = false}},
-       .make = [](const ParameterValues& v) { return std::make_unique<JugglerMapModel>(v); }});
+                      MapDurationParameter(30.0, 3)},
+       .make = [](const ParameterValues& v) { return std::make_unique<JugglerMapModel>(v); },
+       .check = CheckJugglingField});
 }
 
 // ------------------------------------------------------------------------------------------
@@ -472,9 +582,7 @@ void RegisterVanDerPol(DiagramRegistry* registry) {
        .parameters = {{.name = "mu", .default_value = 1.0, .description = "nonlinearity [-]"},
                       {.name = "x0", .default_value = 2.4,
                        .description = "initial x, with x' = 0 [-]", .sweepable = false},
-                      {.name = "duration", .default_value = 20.0,
-                       .description = "simulate: length of the run [s]", .min = 0.0,
-                       .min_open = true, .sweepable = false}},
+                      DurationParameter(20.0, 2, kVanDerPolSamplesPerSecond)},
        .make = [](const ParameterValues& v) { return std::make_unique<VanDerPolModel>(v); }});
 }
 
@@ -567,9 +675,9 @@ class SemiQuadWalkerModel final : public ModelBase {
     return note;
   }
 
-  static std::string FormatNumber(double x) {
+  static std::string FormatNumber(double x, int precision = 3) {
     std::ostringstream out;
-    out.precision(3);
+    out.precision(precision);
     out << x;
     return out.str();
   }
@@ -578,8 +686,11 @@ class SemiQuadWalkerModel final : public ModelBase {
     std::ostringstream out;
     out.precision(6);
     out << "  " << w.message << "\n"
-        << "  step length       " << w.step_length_m << " m, step time " << w.step_time_sec
-        << " s, speed " << w.speed_m_per_s << " m/s\n"
+        << (w.step_measures_unavailable.empty()
+                ? "  step length       " + FormatNumber(w.step_length_m, 6) + " m, step time " +
+                      FormatNumber(w.step_time_sec, 6) + " s, speed " +
+                      FormatNumber(w.speed_m_per_s, 6) + " m/s\n"
+                : "  step length       not measured: " + w.step_measures_unavailable + "\n")
         << "  min normal force  " << w.min_normal_force_N << " N (front foot)";
     if (std::isfinite(w.min_rear_normal_force_N))
       out << ", rear foot in double support " << w.min_rear_normal_force_N << " N"
@@ -588,7 +699,9 @@ class SemiQuadWalkerModel final : public ModelBase {
     for (int k = 0; k < 4; ++k) out << (k ? ", " : "") << w.max_abs_integral[k];
     out << " [rad^2/s^2]\n"
         << "  deviation at the phase-4 to phase-1 switch (theta, theta') [rad, rad/s]; growth "
-        << w.deviation_growth << "\n";
+        << (std::isfinite(w.deviation_growth) ? FormatNumber(w.deviation_growth, 6)
+                                               : std::string("not measured (no step)"))
+        << "\n";
     for (const SemiQuadStepRecord& s : w.steps)
       out << "    " << std::setw(4) << s.step << "  t = " << std::setw(9) << s.time_sec << " s  "
           << std::setw(12) << s.theta_deviation << "  " << std::setw(12)
@@ -604,7 +717,7 @@ class SemiQuadWalkerModel final : public ModelBase {
     auto col = [&](const std::string& name) {  // gnuplot's 1-based column (time is 1)
       return std::to_string(std::find(columns.begin(), columns.end(), name) - columns.begin() + 1);
     };
-    const std::string data = "'" + csv_path + "'";
+    const std::string data = examples::GnuplotQuote(csv_path);
     std::ostringstream p;
     p << "set datafile separator ','\nset datafile missing 'nan'\nset grid\n"
       << "set multiplot layout 2,2 title 'SemiQuad walker'\n"
@@ -722,7 +835,7 @@ void RegisterSemiQuadWalker(DiagramRegistry* registry) {
                        .sweepable = false, .choices = {"off", "on"}},
                       {.name = "steps", .default_value = 20.0,
                        .description = "simulate: steps to walk", .min = 1.0, .max = 1000.0,
-                       .sweepable = false},
+                       .sweepable = false, .integer = true},
                       {.name = "tolerance", .default_value = 0.0,
                        .description = "integrator tolerance; 0: the command's own (simulate "
                                       "1e-8, limit-cycle 1e-10)",

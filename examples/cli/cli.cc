@@ -1,8 +1,15 @@
 #include "cli.h"
 
+#include <signal.h>
+
 #include <algorithm>
+#include <atomic>
 #include <charconv>
+#include <csignal>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,11 +19,13 @@
 #include <sstream>
 #include <thread>
 
+#include "../gnuplot_runner.h"
 #include "poincare/analysis/gait_check.h"
 #include "poincare/analysis/parameter_sweep.h"
 #include "poincare/analysis/system_paths.h"
 #include "poincare/framework/error.h"
 #include "poincare/framework/graphviz.h"
+#include "poincare/framework/output_file.h"
 #include "poincare/framework/simulator.h"
 
 namespace poincare::cli {
@@ -27,7 +36,7 @@ std::string ParameterSpec::Check(double value) const {
       return "";
     return "must be one of " + ListChoices();
   }
-  if (!std::isfinite(value)) return "must be finite";
+  if (!std::isfinite(value)) return std::isnan(value) ? "must be a number" : "must be finite";
   std::ostringstream out;
   out.precision(12);
   if (min_open ? !(value > min) : !(value >= min)) {
@@ -38,7 +47,24 @@ std::string ParameterSpec::Check(double value) const {
     out << "must be " << (max_open ? "< " : "<= ") << max;
     return out.str();
   }
+  if (integer && value != std::floor(value)) return "must be a whole number";
   return "";
+}
+
+std::string ParameterSpec::FormatRange() const {
+  if (!choices.empty()) return "";
+  const bool low = std::isfinite(min), high = std::isfinite(max);
+  std::ostringstream out;
+  out.precision(6);
+  if (low && high) {
+    out << (min_open ? "(" : "[") << min << ", " << max << (max_open ? ")" : "]");
+  } else if (low) {
+    out << (min_open ? "> " : ">= ") << min;
+  } else if (high) {
+    out << (max_open ? "< " : "<= ") << max;
+  }
+  if (integer) out << (low || high ? ", " : "") << "whole";
+  return out.str();
 }
 
 int ParameterSpec::FindChoice(const std::string& text) const {
@@ -187,9 +213,22 @@ double ParseNumber(const std::string& text, const std::string& what) {
   const char* begin = text.data();
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(value))
+  if (text.empty()) throw UsageError{what + ": the value is empty"};
+  if (ec == std::errc::result_out_of_range && ptr == end)
+    throw UsageError{what + ": '" + text + "' is out of the range of a double (about 1.8e308)"};
+  if (ec != std::errc() || ptr != end || std::isnan(value))
     throw UsageError{what + ": '" + text + "' is not a number"};
+  if (!std::isfinite(value)) throw UsageError{what + ": '" + text + "' is not finite"};
   return value;
+}
+
+// The commands, for messages.
+constexpr const char* kCommandList = "list, simulate, limit-cycle, sweep, graph, gait-check, help";
+
+bool IsCommand(const std::string& name) {
+  static const std::vector<std::string> kCommands = {"list",  "simulate",   "limit-cycle", "sweep",
+                                                     "graph", "gait-check", "help"};
+  return std::find(kCommands.begin(), kCommands.end(), name) != kCommands.end();
 }
 
 ParsedArgs Parse(const std::vector<std::string>& args) {
@@ -201,15 +240,13 @@ ParsedArgs Parse(const std::vector<std::string>& args) {
   size_t i = 0;
   if (args[0] == "--help" || args[0] == "-h") {
     p.help = true;
+    if (args.size() > 1)
+      throw UsageError{"unexpected argument '" + args[1] + "' after " + args[0]};
     return p;
   }
   p.command = args[i++];
-  static const std::vector<std::string> kCommands = {"list",  "simulate",   "limit-cycle", "sweep",
-                                                     "graph", "gait-check", "help"};
-  if (std::find(kCommands.begin(), kCommands.end(), p.command) == kCommands.end())
-    throw UsageError{"unknown command '" + p.command +
-                     "'; the commands are list, simulate, limit-cycle, sweep, graph, gait-check, "
-                     "help"};
+  if (!IsCommand(p.command))
+    throw UsageError{"unknown command '" + p.command + "'; the commands are " + kCommandList};
   // The options each command takes.
   std::map<std::string, std::vector<std::string>> allowed = {
       {"list", {"--json"}},
@@ -221,6 +258,7 @@ ParsedArgs Parse(const std::vector<std::string>& args) {
       {"help", {}}};
   const std::vector<std::string> with_value = {"--set", "--param", "--csv", "--plot",
                                                "--jacobian", "--threads"};
+  std::vector<std::string> seen;  // the options that may be given once
   while (i < args.size()) {
     std::string arg = args[i++];
     if (arg == "--help" || arg == "-h") {
@@ -229,7 +267,9 @@ ParsedArgs Parse(const std::vector<std::string>& args) {
     }
     if (arg.rfind("--", 0) != 0) {
       if (!p.name.empty())
-        throw UsageError{"unexpected argument '" + arg + "' (the diagram is '" + p.name + "')"};
+        throw UsageError{"unexpected argument '" + arg + "' (the " +
+                         (p.command == "help" ? "command" : "diagram") + " is '" + p.name + "')"};
+      if (arg.empty()) throw UsageError{"an empty argument where a name was expected"};
       p.name = arg;
       continue;
     }
@@ -253,8 +293,14 @@ ParsedArgs Parse(const std::vector<std::string>& args) {
         if (i >= args.size()) throw UsageError{"option " + option + " needs a value"};
         value = args[i++];
       }
+      if (value.empty()) throw UsageError{"option " + option + " needs a value; it is empty"};
     } else if (eq != std::string::npos) {
       throw UsageError{"option " + option + " takes no value"};
+    }
+    if (option != "--set" && option != "--param") {
+      if (std::find(seen.begin(), seen.end(), option) != seen.end())
+        throw UsageError{"option " + option + " is given twice"};
+      seen.push_back(option);
     }
     if (option == "--set") p.sets.push_back(value);
     if (option == "--param") p.params.push_back(value);
@@ -270,6 +316,8 @@ ParsedArgs Parse(const std::vector<std::string>& args) {
       p.threads = static_cast<int>(n);
     }
   }
+  if (p.command == "help" && !p.name.empty() && !IsCommand(p.name))
+    throw UsageError{"help: unknown command '" + p.name + "'; the commands are " + kCommandList};
   return p;
 }
 
@@ -285,18 +333,37 @@ const ParameterSpec* FindSpec(const DiagramEntry& entry, const std::string& name
   return nullptr;
 }
 
+// "NAME=..." -> NAME; throws a usage error naming `option` without one.
+std::string OptionName(const std::string& option, const std::string& text, const char* form) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw UsageError{option + " " + text + ": expected " + form};
+  return text.substr(0, eq);
+}
+
+// Runs the entry's check of a combination of values; `where` says which values.
+void CheckCombination(const DiagramEntry& entry, const ParameterValues& values,
+                      const std::string& where) {
+  if (!entry.check) return;
+  const std::string why = entry.check(values);
+  if (!why.empty()) throw UsageError{where + ": " + why};
+}
+
 ParameterValues ParseSets(const DiagramEntry& entry, const std::vector<std::string>& sets) {
   ParameterValues values;
   for (const ParameterSpec& s : entry.parameters) values[s.name] = s.default_value;
+  std::map<std::string, std::string> given;
   for (const std::string& set : sets) {
-    const size_t eq = set.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw UsageError{"--set " + set + ": expected NAME=VALUE"};
-    const std::string name = set.substr(0, eq);
+    const std::string name = OptionName("--set", set, "NAME=VALUE");
+    const size_t eq = name.size();
     const ParameterSpec* spec = FindSpec(entry, name);
     if (spec == nullptr)
       throw UsageError{"diagram '" + entry.name + "' has no parameter '" + name +
                        "'; its parameters are " + ParameterNames(entry)};
+    if (given.count(name))
+      throw UsageError{"--set " + name + " is given twice (" + given[name] + " and " + set +
+                       "); give it once"};
+    given[name] = set;
     const std::string text = set.substr(eq + 1);
     if (!spec->choices.empty() && spec->FindChoice(text) < 0)
       throw UsageError{"--set " + set + ": " + name + " must be one of " + spec->ListChoices()};
@@ -310,6 +377,7 @@ ParameterValues ParseSets(const DiagramEntry& entry, const std::vector<std::stri
 }
 
 std::unique_ptr<CliModel> MakeModel(const DiagramEntry& entry, const ParameterValues& values) {
+  CheckCombination(entry, values, "diagram '" + entry.name + "'");
   try {
     return entry.make(values);
   } catch (const std::exception& e) {
@@ -344,43 +412,64 @@ std::string FormatParameters(const DiagramEntry& entry) {
     out << "      " << std::left << std::setw(10) << s.name << std::right << " " << std::setw(8)
         << s.FormatValue(s.default_value) << "  " << s.description;
     if (!s.choices.empty()) out << " (one of: " << s.ListChoices() << ")";
+    const std::string range = s.FormatRange();
+    if (!range.empty()) out << " {" << range << "}";
     out << (s.sweepable ? "" : " (not sweepable)") << "\n";
   }
   return out.str();
 }
 
-// Runs gnuplot on `script`; throws RunError if it is missing or fails, with gnuplot's last
-// message line (its output is kept off the tool's output).
-void RunGnuplot(const std::string& script, const std::string& output) {
-  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
-    throw RunError{"--plot " + output + ": gnuplot is not installed (Debian: apt-get install gnuplot-nox)"};
-  const std::filesystem::path stem =
-      std::filesystem::temp_directory_path() /
-      ("poincare_plot_" + std::to_string(std::hash<std::string>{}(output)));
-  const std::string script_path = stem.string() + ".gp", log_path = stem.string() + ".log";
-  {
-    std::ofstream file(script_path);
-    file << script;
-  }
-  const int status =
-      std::system(("gnuplot '" + script_path + "' > '" + log_path + "' 2>&1").c_str());
-  std::string last;
-  {
-    std::ifstream log(log_path);
-    for (std::string line; std::getline(log, line);)
-      if (line.find_first_not_of(" \t^") != std::string::npos) last = line;
-  }
-  std::filesystem::remove(script_path);
-  std::filesystem::remove(log_path);
-  if (status != 0)
-    throw RunError{"--plot " + output + ": gnuplot failed" + (last.empty() ? "" : ": " + last)};
+// Draws `commands` into `output` with gnuplot (examples/gnuplot_runner.h); throws RunError
+// with gnuplot's last message line if it fails.
+void Plot(const std::string& output, const std::string& commands, int width = 900,
+          int height = 600) {
+  const std::string why = examples::PlotWithGnuplot(output, commands, width, height);
+  if (!why.empty()) throw RunError{"--plot " + output + ": " + why};
 }
 
-std::string Terminal(const std::string& output, int width = 900, int height = 600) {
-  const std::string ext = std::filesystem::path(output).extension().string();
-  const std::string size = std::to_string(width) + "," + std::to_string(height);
-  if (ext == ".svg") return "set terminal svg size " + size + " background rgb 'white'\n";
-  return "set terminal pngcairo size " + size + "\n";
+// `text` as a gnuplot string; a text gnuplot cannot hold is a usage error.
+std::string Quote(const std::string& text) {
+  try {
+    return examples::GnuplotQuote(text);
+  } catch (const std::exception& e) {
+    throw UsageError{e.what()};
+  }
+}
+
+// The checks of the output options made before anything is computed: a plot format from
+// the extension, gnuplot, files that can be written, --csv and --plot not the same file.
+void CheckOutputs(const ParsedArgs& args) {
+  for (const auto& [option, path] : {std::pair<std::string, std::string>{"--csv", args.csv},
+                                     {"--plot", args.plot}}) {
+    if (path.empty()) continue;
+    Quote(path);  // a name with a line break is refused here, not after the run
+    const std::string why = CheckOutputPath(path);
+    if (!why.empty()) throw UsageError{option + " " + path + ": " + why};
+  }
+  if (args.plot.empty()) return;
+  if (examples::GnuplotTerminal(args.plot).empty())
+    throw UsageError{"--plot " + args.plot + ": the format is chosen from the extension: " +
+                     examples::GnuplotFormats()};
+  if (!args.csv.empty()) {
+    namespace fs = std::filesystem;
+    // The same after normalisation (./a.png, a link to it), or the same file (a hard link).
+    auto normal = [](const std::string& path) {
+      std::error_code ec;
+      const fs::path absolute = fs::absolute(path, ec);
+      const fs::path canonical = fs::weakly_canonical(absolute, ec);
+      return (ec ? absolute : canonical).lexically_normal();
+    };
+    std::error_code ec;
+    const bool same = normal(args.csv) == normal(args.plot) ||
+                      (fs::exists(args.csv, ec) && fs::exists(args.plot, ec) &&
+                       fs::equivalent(args.csv, args.plot, ec));
+    if (same)
+      throw UsageError{"--csv " + args.csv + " and --plot " + args.plot +
+                       " are the same file; the plot would overwrite the data"};
+  }
+  if (!examples::HaveGnuplot())
+    throw RunError{"--plot " + args.plot +
+                   ": gnuplot is not installed (Debian: apt-get install gnuplot-nox)"};
 }
 
 // ------------------------------------------------------------------------------------------
@@ -415,9 +504,13 @@ int CommandList(const DiagramRegistry& registry, const ParsedArgs& args, std::os
 // model has one.
 bool SimulateWithModelReport(const DiagramEntry& entry, const ParameterValues& values,
                              const CliModel& model, const ParsedArgs& args, std::ostream& out) {
+  // A plot without --csv draws from a temporary CSV (removed on every way out).
+  std::optional<examples::TemporaryFile> scratch;
   std::string data = args.csv;
-  if (data.empty() && !args.plot.empty())
-    data = (std::filesystem::temp_directory_path() / "poincare_simulate.csv").string();
+  if (data.empty() && !args.plot.empty()) {
+    scratch.emplace(examples::TemporaryFolder(), ".csv");
+    data = scratch->path();
+  }
   std::optional<CliSimulateReport> report;
   try {
     report = model.Simulate(data);
@@ -428,15 +521,7 @@ bool SimulateWithModelReport(const DiagramEntry& entry, const ParameterValues& v
   if (!args.plot.empty()) {
     if (report->plot_commands.empty())
       throw RunError{"--plot " + args.plot + ": diagram '" + entry.name + "' has no plot"};
-    const std::string script = Terminal(args.plot, report->plot_width, report->plot_height) +
-                               "set output '" + args.plot + "'\n" + report->plot_commands;
-    try {
-      RunGnuplot(script, args.plot);
-    } catch (const RunError&) {
-      if (args.csv.empty()) std::filesystem::remove(data);
-      throw;
-    }
-    if (args.csv.empty()) std::filesystem::remove(data);
+    Plot(args.plot, report->plot_commands, report->plot_width, report->plot_height);
   }
   if (args.json) {
     report->json.Set("command", "simulate")
@@ -456,6 +541,7 @@ bool SimulateWithModelReport(const DiagramEntry& entry, const ParameterValues& v
 
 int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostream& out) {
   const ParameterValues values = ParseSets(entry, args.sets);
+  CheckOutputs(args);
   const std::unique_ptr<CliModel> model = MakeModel(entry, values);
   if (SimulateWithModelReport(entry, values, *model, args, out)) return 0;
   const System& system = model->get_system();
@@ -469,6 +555,21 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
   } else if (system.num_output_ports() > 0) {
     port_log = simulator.AddLoggedPort(system.get_output_port(0));
   }
+  auto get_log = [&]() -> const SignalLog& {
+    return continuous ? simulator.get_state_log()
+                      : (port_log >= 0 ? simulator.get_signal_log(port_log)
+                                       : simulator.get_state_log());
+  };
+  // The log's memory budget (cli.h): a run that outgrows it stops here rather than in
+  // std::bad_alloc.
+  const int num_logged = static_cast<int>(get_log().column_names().size());
+  const long long max_samples =
+      static_cast<long long>(kMaxLogBytes / LogBytesPerSample(num_logged));
+  bool over_budget = false;
+  simulator.set_stop_predicate([&](const Context&) {
+    over_budget = get_log().num_samples() >= max_samples;
+    return over_budget;
+  });
   const double t0 = simulator.get_context().get_time();
   SimulatorStatus status;
   try {
@@ -476,9 +577,16 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
   } catch (const std::exception& e) {
     throw RunError{"simulate " + entry.name + ": the run stopped: " + e.what()};
   }
-  const SignalLog& log = continuous ? simulator.get_state_log()
-                                    : (port_log >= 0 ? simulator.get_signal_log(port_log)
-                                                     : simulator.get_state_log());
+  if (over_budget) {
+    std::ostringstream why;
+    why.precision(6);
+    why << "simulate " << entry.name << ": the run's log reached " << max_samples
+        << " samples (the limit of " << kMaxLogBytes / (1024.0 * 1024.0 * 1024.0)
+        << " GiB) at t = " << simulator.get_context().get_time() << " s of " << t0 + duration
+        << " s; shorten duration";
+    throw RunError{why.str()};
+  }
+  const SignalLog& log = get_log();
   std::map<std::string, int> by_guard;
   const std::string root_prefix = system.GetPathName() + "/";
   for (const EventRecord& e : simulator.get_event_log().records()) {
@@ -490,6 +598,17 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
   std::vector<std::string> names = log.column_names();
   Eigen::VectorXd final_values = log.num_samples() > 0 ? log.sample(log.num_samples() - 1)
                                                        : simulator.get_context().CopyContinuousStateVector();
+  // A run the simulator completed may still have left the model's physics (a ball through
+  // its paddle): the model's own check turns it into a failure.
+  std::string message = status.FormatMessage();
+  bool ok = status.succeeded();
+  if (ok) {
+    const std::string why = model->CheckRun(simulator.get_state_log(), simulator.get_context());
+    if (!why.empty()) {
+      ok = false;
+      message = why;
+    }
+  }
   if (!args.csv.empty()) {
     try {
       log.WriteCsv(args.csv);
@@ -498,23 +617,23 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
     }
   }
   if (!args.plot.empty()) {
+    std::optional<examples::TemporaryFile> scratch;
     std::string data = args.csv;
     if (data.empty()) {
-      data = (std::filesystem::temp_directory_path() / "poincare_simulate.csv").string();
+      scratch.emplace(examples::TemporaryFolder(), ".csv");
+      data = scratch->path();
       log.WriteCsv(data);
     }
     std::ostringstream script;
-    script << Terminal(args.plot) << "set output '" << args.plot << "'\n"
-           << "set datafile separator ','\nset key outside\nset xlabel 'time [s]'\n"
-           << "set title '" << entry.name << ": " << DescribeValues(entry, values) << "'\n"
+    script << "set datafile separator ','\nset key outside\nset xlabel 'time [s]'\n"
+           << "set title " << Quote(entry.name + ": " + DescribeValues(entry, values)) << "\n"
            << "plot ";
     for (size_t c = 0; c < names.size(); ++c)
-      script << (c ? ", " : "") << "'" << data << "' using 1:" << c + 2 << " with "
-             << (continuous ? "lines" : "linespoints") << " title '" << names[c] << "'";
+      script << (c ? ", " : "") << Quote(data) << " using 1:" << c + 2 << " with "
+             << (continuous ? "lines" : "linespoints") << " title " << Quote(names[c]);
     script << "\n";
-    RunGnuplot(script.str(), args.plot);
+    Plot(args.plot, script.str());
   }
-  const bool ok = status.succeeded();
   if (args.json) {
     JsonValue state = JsonValue::Object();
     for (size_t c = 0; c < names.size(); ++c) state.Set(names[c], final_values[c]);
@@ -526,7 +645,7 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
                .Set("parameters", ValuesToJson(entry, values))
                .Set("succeeded", ok)
                .Set("status", to_string(status.reason()))
-               .Set("message", status.FormatMessage())
+               .Set("message", message)
                .Set("final_time", simulator.get_context().get_time())
                .Set("final_state", state)
                .Set("events", static_cast<int>(simulator.get_event_log().size()))
@@ -535,7 +654,7 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
         << "\n";
   } else {
     out << "poincare simulate " << entry.name << " (" << DescribeValues(entry, values) << ")\n"
-        << "  " << status.FormatMessage() << "\n"
+        << "  " << message << "\n"
         << "  events: " << simulator.get_event_log().size() << "\n";
     for (const auto& [name, count] : by_guard) out << "    " << std::setw(6) << count << "  " << name << "\n";
     out << "  final " << (continuous ? "state" : "output") << " at t = "
@@ -546,12 +665,12 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
     if (!args.csv.empty()) out << "  wrote " << args.csv << "\n";
     if (!args.plot.empty()) out << "  plotted " << args.plot << "\n";
   }
-  if (!ok) throw RunError{"simulate " + entry.name + ": " + status.FormatMessage()};
+  if (!ok) throw RunError{"simulate " + entry.name + ": " + message};
   return 0;
 }
 
 JacobianMethod ParseJacobian(const std::string& text) {
-  if (text.empty() || text == "fd" || text == "central-differences") return JacobianMethod::kCentralDifferences;
+  if (text.empty() /* not given */ || text == "fd" || text == "central-differences") return JacobianMethod::kCentralDifferences;
   if (text == "variational") return JacobianMethod::kVariational;
   throw UsageError{"--jacobian " + text + ": expected fd or variational"};
 }
@@ -632,6 +751,48 @@ int CommandLimitCycle(const DiagramEntry& entry, const ParsedArgs& args, std::os
   return 0;
 }
 
+// SIGINT and SIGTERM during a sweep: the handler records the signal and asks the sweep to
+// stop (ParameterSweepOptions::stop); its points in progress finish, the computed ones are
+// written, and the tool exits with 128 + the signal. The handler is installed with
+// SA_RESETHAND, so a second signal takes its default action (ends the process at once).
+std::atomic<bool> g_stop_sweep{false};
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void OnSweepSignal(int signal_number) {
+  g_stop_signal = signal_number;
+  g_stop_sweep.store(true);
+}
+
+class SweepSignalGuard {
+ public:
+  SweepSignalGuard() {
+    g_stop_sweep.store(false);
+    g_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = OnSweepSignal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~SweepSignalGuard() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  SweepSignalGuard(const SweepSignalGuard&) = delete;
+  SweepSignalGuard& operator=(const SweepSignalGuard&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// A sweep stopped by a signal: exit status 128 + the signal, after its points are written.
+struct Interrupted {
+  int signal_number;
+  std::string message;
+};
+
 int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream& out) {
   if (args.params.empty())
     throw UsageError{"sweep needs at least one --param NAME=START:STOP:COUNT"};
@@ -643,34 +804,69 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
     std::vector<double> values;
   };
   std::vector<AxisSpec> specs;
+  double num_points = 1.0;  // in double: four axes of 1e5 overflow every integer type we have
   for (const std::string& param : args.params) {
-    const size_t eq = param.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw UsageError{"--param " + param + ": expected NAME=START:STOP:COUNT"};
-    const std::string name = param.substr(0, eq);
+    const std::string name = OptionName("--param", param, "NAME=START:STOP:COUNT");
     std::vector<std::string> parts;
-    std::stringstream range(param.substr(eq + 1));
+    std::stringstream range(param.substr(name.size() + 1));
     for (std::string part; std::getline(range, part, ':');) parts.push_back(part);
-    if (parts.size() != 3) throw UsageError{"--param " + param + ": expected NAME=START:STOP:COUNT"};
-    const double start = ParseNumber(parts[0], "--param " + param);
-    const double stop = ParseNumber(parts[1], "--param " + param);
-    const double count = ParseNumber(parts[2], "--param " + param);
-    if (count != std::floor(count) || count < 1 || count > 100000)
-      throw UsageError{"--param " + param + ": COUNT must be an integer from 1 to 100000"};
+    if (parts.size() != 3 || param.back() == ':')
+      throw UsageError{"--param " + param + ": expected NAME=START:STOP:COUNT"};
     const ParameterSpec* spec = FindSpec(entry, name);
     if (spec == nullptr)
       throw UsageError{"diagram '" + entry.name + "' has no parameter '" + name +
                        "'; its parameters are " + ParameterNames(entry)};
+    for (const AxisSpec& a : specs)
+      if (a.name == name)
+        throw UsageError{"--param " + name + " is given twice; a parameter is one axis of the "
+                         "sweep"};
+    for (const std::string& set : args.sets)
+      if (set.substr(0, set.find('=')) == name)
+        throw UsageError{"--param " + param + ": " + name + " is also given with --set " + set +
+                         "; give it once"};
     if (!spec->sweepable || !spec->choices.empty())
       throw UsageError{"--param " + param + ": parameter '" + name +
                        "' cannot be swept (it takes effect when the diagram is built); use --set"};
+    const double start = ParseNumber(parts[0], "--param " + param);
+    const double stop = ParseNumber(parts[1], "--param " + param);
+    const double count = ParseNumber(parts[2], "--param " + param);
+    if (count != std::floor(count) || count < 1 || count > static_cast<double>(kMaxSweepPoints))
+      throw UsageError{"--param " + param + ": COUNT must be a whole number from 1 to " +
+                       std::to_string(kMaxSweepPoints)};
     for (double v : {start, stop}) {
       const std::string why = spec->Check(v);
       if (!why.empty()) throw UsageError{"--param " + param + ": " + name + " " + why};
     }
+    num_points *= count;
+    if (num_points > static_cast<double>(kMaxSweepPoints)) {
+      std::ostringstream why;
+      why << "the sweep's grid has " << std::setprecision(6) << num_points << " points or more; "
+          << "at most " << kMaxSweepPoints << " (each keeps its summary and its cycle, about "
+          << "10 kB)";
+      throw UsageError{why.str()};
+    }
     specs.push_back({name, SweepAxis::Linspace(start, stop, static_cast<int>(count))});
-    values[name] = start;
   }
+  // A combination of values the model refuses (2 pi |kappa2| < kappa1) anywhere on the grid
+  // is refused before anything runs, naming the first such point.
+  if (entry.check) {
+    std::vector<size_t> index(specs.size(), 0);
+    for (long long k = 0; k < static_cast<long long>(num_points); ++k) {
+      ParameterValues point = values;
+      std::string where = "--param: at";
+      for (size_t a = 0; a < specs.size(); ++a) {
+        point[specs[a].name] = specs[a].values[index[a]];
+        where += " " + specs[a].name + " = " + FindSpec(entry, specs[a].name)->FormatValue(specs[a].values[index[a]]);
+      }
+      CheckCombination(entry, point, where);
+      for (size_t a = specs.size(); a-- > 0;) {
+        if (++index[a] < specs[a].values.size()) break;
+        index[a] = 0;
+      }
+    }
+  }
+  for (const AxisSpec& spec : specs) values[spec.name] = spec.values.front();
+  CheckOutputs(args);
   const std::unique_ptr<CliModel> model = MakeModel(entry, values);
   ParameterSweepOptions options;
   for (const AxisSpec& spec : specs) {
@@ -685,11 +881,18 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
   options.finder = model->MakeFinderOptions();
   options.finder.jacobian.method = ParseJacobian(args.jacobian);
   options.num_threads = args.threads > 0 ? args.threads : 0;
+  options.stop = &g_stop_sweep;
   const std::unique_ptr<Context> context = model->MakeContext();
-  const ParameterSweepResult result = SweepParameters(model->get_system(), *context, options);
+  ParameterSweepResult result;
+  int stop_signal = 0;
+  {
+    const SweepSignalGuard guard;
+    result = SweepParameters(model->get_system(), *context, options);
+    stop_signal = g_stop_signal;
+  }
   if (!result.succeeded()) throw RunError{"sweep " + entry.name + ": " + result.error};
   int converged = 0;
-  for (const SweepPoint& p : result.points) converged += p.summary.converged ? 1 : 0;
+  for (const SweepPoint& p : result.points) converged += p.computed && p.summary.converged ? 1 : 0;
   if (!args.csv.empty()) {
     try {
       result.WriteCsv(args.csv);
@@ -697,23 +900,23 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
       throw RunError{std::string("--csv: ") + e.what()};
     }
   }
-  if (!args.plot.empty()) {
-    const std::filesystem::path data =
-        std::filesystem::temp_directory_path() / "poincare_sweep_plot.dat";
+  if (!args.plot.empty() && !result.stopped) {
+    examples::TemporaryFile data(examples::TemporaryFolder(), ".dat");
     {
-      std::ofstream file(data);
+      std::ofstream file(data.path());
       file.precision(12);
       for (const SweepPoint& p : result.points)
         if (p.summary.converged) file << p.values[0] << " " << p.summary.spectral_radius << "\n";
+      file.flush();
+      if (!file) throw RunError{"--plot " + args.plot + ": cannot write the plot's data to '" +
+                                data.path() + "'"};
     }
     std::ostringstream script;
-    script << Terminal(args.plot) << "set output '" << args.plot << "'\n"
-           << "set xlabel '" << result.axis_names[0] << "'\nset ylabel 'spectral radius'\n"
-           << "set title '" << entry.name << ": spectral radius of the return map'\n"
-           << "set grid\nplot '" << data.string() << "' using 1:2 with linespoints title '"
-           << entry.name << "', 1 with lines dashtype 2 title 'stability limit'\n";
-    RunGnuplot(script.str(), args.plot);
-    std::filesystem::remove(data);
+    script << "set xlabel " << Quote(result.axis_names[0]) << "\nset ylabel 'spectral radius'\n"
+           << "set title " << Quote(entry.name + ": spectral radius of the return map") << "\n"
+           << "set grid\nplot " << Quote(data.path()) << " using 1:2 with linespoints title "
+           << Quote(entry.name) << ", 1 with lines dashtype 2 title 'stability limit'\n";
+    Plot(args.plot, script.str());
   }
   if (args.json) {
     JsonValue json = result.ToJson();
@@ -729,6 +932,7 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
         << "spectral radius" << std::setw(10) << "stable" << "\n";
     out << std::setprecision(10);
     for (const SweepPoint& p : result.points) {
+      if (!p.computed) continue;
       for (double v : p.values) out << std::setw(12) << v;
       out << std::setw(11) << (p.summary.converged ? "yes" : "no");
       if (p.summary.converged) {
@@ -740,7 +944,16 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
       out << "\n";
     }
     if (!args.csv.empty()) out << "wrote " << args.csv << "\n";
-    if (!args.plot.empty()) out << "plotted " << args.plot << "\n";
+    if (!args.plot.empty() && !result.stopped) out << "plotted " << args.plot << "\n";
+  }
+  if (result.stopped) {
+    const int signal_number = stop_signal != 0 ? stop_signal : SIGINT;
+    std::ostringstream why;
+    why << "sweep " << entry.name << ": stopped by " << (signal_number == SIGTERM ? "SIGTERM" : "SIGINT")
+        << " after " << result.num_computed() << " of " << result.points.size() << " points"
+        << (args.csv.empty() ? "" : "; they are in " + args.csv)
+        << (args.plot.empty() ? "" : "; no plot drawn");
+    throw Interrupted{signal_number, why.str()};
   }
   if (converged == 0) throw RunError{"sweep " + entry.name + ": no point converged"};
   return 0;
@@ -774,8 +987,28 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
   return RunCli(GetBuiltinDiagrams(), args, out, err);
 }
 
-int RunCli(const DiagramRegistry& registry, const std::vector<std::string>& args,
-           std::ostream& out, std::ostream& err) {
+namespace {
+// A message as one line: control characters echoed from the command line (a line break in
+// a name) are written as escapes.
+std::string OneLine(const std::string& message) {
+  std::string out;
+  for (char c : message) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (u < 0x20 || u == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "\\x%02x", u);
+      out += hex;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+int RunCommand(const DiagramRegistry& registry, const std::vector<std::string>& args,
+               std::ostream& out, std::ostream& err) {
   try {
     const ParsedArgs parsed = Parse(args);
     if (parsed.command.empty() || (parsed.command == "help" && parsed.name.empty())) {
@@ -813,15 +1046,33 @@ int RunCli(const DiagramRegistry& registry, const std::vector<std::string>& args
     if (parsed.command == "sweep") return CommandSweep(*entry, parsed, out);
     return CommandGraph(*entry, parsed, out);
   } catch (const UsageError& e) {
-    err << "poincare: " << e.message << "\n";
+    err << "poincare: " << OneLine(e.message) << "\n";
     return 2;
   } catch (const RunError& e) {
-    err << "poincare: " << e.message << "\n";
+    err << "poincare: " << OneLine(e.message) << "\n";
     return 1;
+  } catch (const Interrupted& e) {
+    out.flush();
+    err << "poincare: " << OneLine(e.message) << "\n";
+    return 128 + e.signal_number;
   } catch (const std::exception& e) {
-    err << "poincare: " << e.what() << "\n";
+    err << "poincare: " << OneLine(e.what()) << "\n";
     return 1;
   }
+}
+}  // namespace
+
+int RunCli(const DiagramRegistry& registry, const std::vector<std::string>& args,
+           std::ostream& out, std::ostream& err) {
+  const int status = RunCommand(registry, args, out, err);
+  // A result that did not reach its reader is a failure (a full disk, a closed pipe).
+  out.flush();
+  if (!out) {
+    err << "poincare: writing the output failed (" << (errno != 0 ? std::strerror(errno) : "an I/O error")
+        << "); the results are incomplete\n";
+    return status == 0 ? 1 : status;
+  }
+  return status;
 }
 
 }  // namespace poincare::cli

@@ -17,14 +17,35 @@
 /// its name, its parameters (name, default, meaning, valid range or valid names) and a
 /// function that builds
 /// a CliModel from parameter values. Errors (unknown names, bad values, values out of range,
-/// a model that refuses its parameters) print one line to the error stream and return a
-/// non-zero status: 2 for a usage error, 1 for a command that ran and failed (no cycle found,
-/// a simulation that stopped early, a plot that could not be drawn).
+/// a model that refuses its parameters, an option given twice, an output that cannot be
+/// written, a run larger than the limits below) print one line to the error stream and
+/// return a non-zero status: 2 for a usage error (found before anything is computed), 1 for
+/// a command that ran and failed (no cycle found, a simulation that stopped early or ended
+/// in a state the model cannot reach, a plot that could not be drawn, an output stream that
+/// failed), 128 + the signal (130 for SIGINT, 143 for SIGTERM) for a sweep that was
+/// interrupted (the points computed so far are written to its --csv file and printed).
+///
+/// Outputs. --csv and --plot files are checked before the computation starts (their folder
+/// exists and a file can be created in it; the two are not the same file) and written
+/// through OutputFile (a temporary file renamed on success: a failed write never leaves a
+/// partial file). The plot's format comes from the extension of --plot (.png, .svg, .pdf).
+/// Nothing from the command line reaches a shell: gnuplot is started with an argv, and the
+/// file names in its script are quoted as gnuplot strings (examples/gnuplot_runner.h).
+///
+/// Limits (refused before starting, with the limit in the message):
+///  - simulate: the run's log holds one sample per integration step. Its memory is bounded
+///    by kMaxLogBytes (1 GiB); each diagram's `duration` has a maximum derived from it and
+///    from the diagram's measured samples per simulated second (builtin_diagrams.cc), and a
+///    run whose log outgrows the budget anyway (other parameters, a stiffer run) stops with
+///    status 1 saying so.
+///  - sweep: at most kMaxSweepPoints grid points in all (each keeps its summary and its
+///    cycle's context, about 10 kB), and at most that many per axis.
 ///
 /// Units: SI, as each parameter's description says.
 
 #include <functional>
 #include <iosfwd>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -35,6 +56,7 @@
 #include "poincare/analysis/limit_cycle_finder.h"
 #include "poincare/framework/context.h"
 #include "poincare/framework/json_writer.h"
+#include "poincare/framework/simulation_log.h"
 #include "poincare/framework/system.h"
 
 namespace poincare::cli {
@@ -46,19 +68,26 @@ struct ParameterSpec {
   /// A number; for a choice, the index of the default name in `choices`.
   double default_value = 0.0;
   std::string description;     ///< "compression spring frequency [rad/s]".
-  double min = -1e300;         ///< Valid range [min, max] (or open where `*_open`).
-  double max = 1e300;
+  /// Valid range [min, max] (or open where `*_open`); infinite: no bound on that side (a
+  /// value must be finite all the same).
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
   bool min_open = false;
   bool max_open = false;
   /// False for a parameter that only takes effect when the diagram is built (an initial
   /// state, the simulation length); --param refuses it.
   bool sweepable = true;
+  /// True for a whole number (a count, a 0/1 switch): 0.5 is refused.
+  bool integer = false;
   /// Non-empty for a choice: --set NAME=CHOICE takes one of these names, and the value the
   /// model receives is its index (ParameterValues holds numbers). Choices are not sweepable.
   std::vector<std::string> choices{};
 
-  /// Empty if `value` is valid, else why not ("must be < 0").
+  /// Empty if `value` is valid, else why not ("must be < 0", "must be a whole number").
   std::string Check(double value) const;
+  /// The range as `list` shows it ("(0, 1000]", "< 0", "[1, 1000], whole"); empty for a
+  /// choice or an unbounded number.
+  std::string FormatRange() const;
   /// The index of `text` in `choices`, or -1.
   int FindChoice(const std::string& text) const;
   /// The choices, comma-separated ("pid, computed-torque").
@@ -66,6 +95,20 @@ struct ParameterSpec {
   /// `value` as the user writes it: the choice's name, or the number.
   std::string FormatValue(double value) const;
 };
+
+/// The simulate command's memory budget for its log [bytes] (see the file comment).
+inline constexpr double kMaxLogBytes = 1024.0 * 1024.0 * 1024.0;
+/// The largest sweep grid, in points.
+inline constexpr long long kMaxSweepPoints = 100000;
+/// The log's memory per sample of `num_values` values [bytes]: the time (8), the vector
+/// (16, plus its heap block of 8 per value and about 16 of allocator overhead).
+inline double LogBytesPerSample(int num_values) { return 8.0 + 16.0 + 16.0 + 8.0 * num_values; }
+/// The largest duration [s] a run of `num_values` logged values at `samples_per_second` (a
+/// measured rate; one per iteration for a map) can have within kMaxLogBytes, with a margin
+/// of 4 for runs that step faster than the measured one.
+inline double MaxLoggedDuration(int num_values, double samples_per_second) {
+  return kMaxLogBytes / (4.0 * LogBytesPerSample(num_values) * samples_per_second);
+}
 
 /// Parameter values by name.
 using ParameterValues = std::map<std::string, double>;
@@ -118,6 +161,15 @@ class CliModel {
     (void)csv_path;
     return std::nullopt;
   }
+  /// The generic simulate's physical check of a run that the simulator completed: empty if
+  /// the run is plausible, else why not, in one line (a ball below the paddle it should
+  /// bounce on: a missed impact). `state_log` holds the continuous state at every step,
+  /// `final_context` the state at the end. The default accepts every run.
+  virtual std::string CheckRun(const SignalLog& state_log, const Context& final_context) const {
+    (void)state_log;
+    (void)final_context;
+    return "";
+  }
 };
 
 /// A diagram the tool knows by name.
@@ -128,6 +180,10 @@ struct DiagramEntry {
   /// Builds the model from values for every parameter (defaults filled in, ranges checked).
   /// May throw std::exception with a message for values the model refuses.
   std::function<std::unique_ptr<CliModel>(const ParameterValues&)> make;
+  /// Optional: a check of a combination of values that each parameter's own range cannot
+  /// express (2 pi |kappa2| < kappa1); empty if valid, else why not. The tool runs it before
+  /// `make` and at every point of a sweep's grid.
+  std::function<std::string(const ParameterValues&)> check{};
 };
 
 class DiagramRegistry {
@@ -149,6 +205,11 @@ class DiagramRegistry {
 const DiagramRegistry& GetBuiltinDiagrams();
 /// Registers the built-in diagrams into `registry` (builtin_diagrams.cc).
 void RegisterBuiltinDiagrams(DiagramRegistry* registry);
+
+/// The juggler's physical check of a run (CliModel::CheckRun()): empty if every logged ball
+/// height (the columns named ".../b") stays at or above the paddle, b >= -1e-6 m; else
+/// which ball went below it, when, and where it ends.
+std::string FindBallBelowPaddle(const SignalLog& state_log);
 
 /// Runs the tool with `args` (without the program name) on the built-in diagrams, writing
 /// results to `out` and errors to `err`. Returns the exit status (0, 1 or 2; see above).

@@ -13,6 +13,7 @@
 
 #ifdef POINCARE_HAVE_CLI
 #include "cli.h"
+#include "cli_runner.h"
 #endif
 
 namespace poincare {
@@ -22,17 +23,8 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-struct CliRun {
-  int status;
-  std::string out;
-  std::string err;
-};
-
-CliRun Cli(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int status = cli::RunCli(args, out, err);
-  return {status, out.str(), err.str()};
-}
+using testing_cli::Cli;
+using testing_cli::CliRun;
 
 TEST(CliTest, ListsTheBuiltInDiagrams) {
   const CliRun r = Cli({"list"});
@@ -100,8 +92,7 @@ TEST(CliTest, WrongNamesValuesAndRangesAreOneLineErrors) {
       {{"limit-cycle", "coupled-hoppers", "--set", "kb=0.5"}, 2,
        "poincare: --set kb=0.5: kb must be < 0"},
       {{"limit-cycle", "coupled-hoppers", "--set", "ks=3"}, 2,
-       "refuses these parameters: CoupledHoppers::CoupledHoppers(): need k_b < 0 and k_b + "
-       "|k_s| < 1"},
+       "poincare: diagram 'coupled-hoppers': kb + |ks| = 1 must be < 1"},
       {{"sweep", "hopper-map", "--param", "ks=0:1"}, 2,
        "poincare: --param ks=0:1: expected NAME=START:STOP:COUNT"},
       {{"sweep", "hopper-map", "--param", "exact=0:1:2"}, 2, "cannot be swept"},
@@ -209,12 +200,13 @@ TEST(CliTest, SemiQuadWalkWritesItsCsvWithTheNominalAndPlotsIt) {
   EXPECT_GT(std::filesystem::file_size(png), 1000u);
 }
 
-TEST(CliTest, AFailedPlotIsStatusOneWithOneLine) {
+TEST(CliTest, APlotThatCannotBeWrittenIsRefusedBeforeTheRun) {
   const CliRun r = Cli({"simulate", "semiquad-walker", "--set", "steps=1", "--set",
                         "controller=computed-torque", "--plot", "/nonexistent/dir/walk.png"});
-  EXPECT_EQ(r.status, 1);
-  EXPECT_THAT(r.err, StartsWith("poincare: --plot /nonexistent/dir/walk.png: gnuplot failed"));
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "poincare: --plot /nonexistent/dir/walk.png: cannot write "
+                   "'/nonexistent/dir/walk.png': the folder '/nonexistent/dir' does not exist\n");
+  EXPECT_EQ(r.out, "");  // nothing ran
 }
 
 // The transverse LQR's step-to-step cycle (docs/transverse_linearization.md, section 5):

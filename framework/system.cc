@@ -131,10 +131,15 @@ Context& System::GetMyMutableContextFromRoot(Context* root) const {
 
 void System::ValidateContext(const Context& context, const char* function) const {
   if (&context.get_system() == this) return;
+  const std::string theirs = context.get_system().GetPathName(), mine = GetPathName();
+  // Two systems can have the same path (two diagrams both named 'world'): say they differ.
+  const std::string same_name =
+      theirs == mine ? " (another system of the same path: two different systems are both "
+                       "named '" + mine + "'; give them different names to tell them apart)"
+                     : "";
   internal::ThrowLogicError(internal::StrCat(
-      function, ": the context belongs to system '", context.get_system().GetPathName(),
-      "', not to system '", GetPathName(),
-      "'. For a subsystem of a diagram, get its context with "
+      function, ": the context belongs to system '", theirs, "', not to system '", mine, "'",
+      same_name, ". For a subsystem of a diagram, get its context with "
       "Diagram::GetSubsystemContext()."));
 }
 

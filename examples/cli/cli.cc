@@ -143,7 +143,9 @@ constexpr const char* kUsage =
     "  help [COMMAND]            this text, or a command's\n"
     "\n"
     "Run 'poincare COMMAND --help' for a command's options. Exit status: 0 on success, 1 if\n"
-    "the command ran and failed (no cycle found, a run stopped early), 2 for a usage error.\n";
+    "the command ran and failed (no cycle found, a run stopped early, an output that could\n"
+    "not be written), 2 for a usage error (found before anything runs), 130 or 143 for a\n"
+    "sweep stopped by SIGINT or SIGTERM (its computed points are written).\n";
 
 std::string CommandUsage(const std::string& command) {
   const std::string set =
@@ -155,7 +157,7 @@ std::string CommandUsage(const std::string& command) {
            "Simulates the diagram for its 'duration' parameter (seconds; for the maps, "
            "iterations)\nand reports the final state and the events.\n\n" + set +
            "  --csv FILE       write the sampled state (or the map's output) as CSV\n"
-           "  --plot FILE      plot it with gnuplot (FILE.png or FILE.svg)\n"
+           "  --plot FILE      plot it with gnuplot (FILE.png, FILE.svg or FILE.pdf)\n"
            "  --json           print one JSON object instead of text\n";
   if (command == "limit-cycle")
     return "usage: poincare limit-cycle NAME [--set P=V]... [--jacobian fd|variational]\n"
@@ -180,7 +182,8 @@ std::string CommandUsage(const std::string& command) {
            "  --threads N      parallel threads (default: all cores)\n"
            "  --jacobian M     fd (default) or variational\n"
            "  --csv FILE       write the table as CSV\n"
-           "  --plot FILE      plot the spectral radius against the first parameter (gnuplot)\n"
+           "  --plot FILE      plot the spectral radius against the first parameter (gnuplot;\n"
+           "                   .png, .svg or .pdf)\n"
            "  --json           print one JSON object\n";
   if (command == "gait-check")
     return "usage: poincare gait-check semiquad [--json]\n\n"

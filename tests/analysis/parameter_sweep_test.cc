@@ -3,6 +3,8 @@
 // range kappa_2 / kappa_1 < 1 / (2 pi^2), on the maps and on the diagrams.
 #include "poincare/analysis/parameter_sweep.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
@@ -38,6 +40,34 @@ ParameterSweepOptions VanDerPolSweep(std::vector<double> mus, int threads) {
   options.finder.section = VanDerPolSection();
   options.num_threads = threads;
   return options;
+}
+
+TEST(ParameterSweepTest, AStoppedSweepKeepsTheComputedPointsOnly) {
+  VanDerPol vdp(1.0);
+  auto context = vdp.CreateDefaultContext();
+  ParameterSweepOptions options = VanDerPolSweep(SweepAxis::Linspace(0.5, 2.0, 10), 1);
+  // The stop arrives while the fourth point is being set up (as a signal would, between
+  // points): that point finishes, no other starts.
+  std::atomic<bool> stop{false};
+  options.stop = &stop;
+  options.axes[0].apply = [&stop, n = 0](double mu, Context* c) mutable {
+    if (++n == 4) stop = true;
+    Eigen::VectorXd p(1);
+    p[0] = mu;
+    c->GetMutableLeafContext(0).SetNumericParameter(0, p);
+  };
+  const ParameterSweepResult result = SweepParameters(vdp, *context, options);
+  ASSERT_TRUE(result.succeeded()) << result.error;
+  EXPECT_TRUE(result.stopped);
+  EXPECT_EQ(result.num_computed(), 4);
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(result.points[k].computed, k < 4) << k;
+  const std::string csv = result.ToCsv();
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 4);  // the header and 4 rows
+  EXPECT_THAT(result.ToJson().Dump(), ::testing::HasSubstr("\"stopped\":true"));
+  // Stopped before it starts: nothing computed.
+  const ParameterSweepResult none = SweepParameters(vdp, *context, options);
+  EXPECT_EQ(none.num_computed(), 0);
+  EXPECT_TRUE(none.stopped);
 }
 
 TEST(ParameterSweepTest, VanDerPolPeriodAlongMuWithContinuation) {

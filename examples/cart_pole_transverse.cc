@@ -204,8 +204,9 @@ int DoMain(int argc, char** argv) {
 }  // namespace poincare::examples
 
 int main(int argc, char** argv) {
+  namespace ex = poincare::examples;
   try {
-    return poincare::examples::DoMain(argc, argv);
+    return ex::CheckStandardOutput("cart_pole_transverse", ex::DoMain(argc, argv));
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "cart_pole_transverse: %s\n", e.what());
     return 2;

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -93,6 +94,16 @@ inline bool RunGnuplot(const std::string& output, const std::string& commands, i
   const std::string why = PlotWithGnuplot(output, commands, width, height);
   if (!why.empty()) std::fprintf(stderr, "--plot %s: %s; no plot written.\n", output.c_str(), why.c_str());
   return why.empty();
+}
+
+/// `status`, or 1 if the standard output failed (a full disk, a closed pipe), which it says
+/// on stderr as "program: ...". Flushes std::cout first; for the end of main().
+inline int CheckStandardOutput(const char* program, int status) {
+  std::cout.flush();
+  if (std::cout) return status;
+  std::fprintf(stderr, "%s: writing the standard output failed; the report is incomplete.\n",
+               program);
+  return status == 0 ? 1 : status;
 }
 
 }  // namespace poincare::examples

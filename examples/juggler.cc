@@ -119,8 +119,9 @@ int DoMain(int argc, char** argv) {
 }  // namespace poincare::examples
 
 int main(int argc, char** argv) {
+  namespace ex = poincare::examples;
   try {
-    return poincare::examples::DoMain(argc, argv);
+    return ex::CheckStandardOutput("juggler", ex::DoMain(argc, argv));
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "juggler: %s\n", e.what());
     return 2;

@@ -214,4 +214,7 @@ int DoMain(int argc, char** argv) {
 }  // namespace
 }  // namespace poincare::examples
 
-int main(int argc, char** argv) { return poincare::examples::DoMain(argc, argv); }
+int main(int argc, char** argv) {
+  namespace ex = poincare::examples;
+  return ex::CheckStandardOutput("semiquad_transverse", ex::DoMain(argc, argv));
+}

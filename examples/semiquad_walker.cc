@@ -109,8 +109,9 @@ int DoMain(int argc, char** argv) {
 }  // namespace poincare::examples
 
 int main(int argc, char** argv) {
+  namespace ex = poincare::examples;
   try {
-    return poincare::examples::DoMain(argc, argv);
+    return ex::CheckStandardOutput("semiquad_walker", ex::DoMain(argc, argv));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "semiquad_walker: %s\n", e.what());
     return 2;

@@ -365,7 +365,7 @@ JsonValue ParameterSweepResult::ToJson() const {
     item.Set("values", values);
     if (mode == SweepMode::kSimulation) {
       item.Set("succeeded", p.succeeded)
-          .Set("end_time", p.end_time_sec)
+          .Set("end_time", p.end_time_sec >= 0.0 ? JsonValue(p.end_time_sec) : JsonValue())
           .Set("final_state", p.final_state)
           .Set("message", p.message);
     }

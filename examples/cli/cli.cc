@@ -503,6 +503,52 @@ int CommandList(const DiagramRegistry& registry, const ParsedArgs& args, std::os
   return 0;
 }
 
+// SIGINT and SIGTERM during a sweep or a simulation: the handler records the signal and asks
+// the run to stop (ParameterSweepOptions::stop, the simulator's stop predicate); a sweep's
+// points in progress finish and the computed ones are written, a simulation writes nothing;
+// temporary files are removed, and the tool exits with 128 + the signal. The handler is
+// installed with SA_RESETHAND, so a second signal takes its default action (ends the process
+// at once).
+std::atomic<bool> g_stop_requested{false};
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void OnStopSignal(int signal_number) {
+  g_stop_signal = signal_number;
+  g_stop_requested.store(true);
+}
+
+class StopSignalGuard {
+ public:
+  StopSignalGuard() {
+    g_stop_requested.store(false);
+    g_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = OnStopSignal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopSignalGuard() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignalGuard(const StopSignalGuard&) = delete;
+  StopSignalGuard& operator=(const StopSignalGuard&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// A run stopped by a signal: exit status 128 + the signal.
+struct Interrupted {
+  int signal_number;
+  std::string message;
+};
+
+const char* SignalName(int signal_number) { return signal_number == SIGTERM ? "SIGTERM" : "SIGINT"; }
+
 // The simulate command for a model with its own report (CliModel::Simulate()); true if the
 // model has one.
 bool SimulateWithModelReport(const DiagramEntry& entry, const ParameterValues& values,
@@ -569,9 +615,10 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
   const long long max_samples =
       static_cast<long long>(kMaxLogBytes / LogBytesPerSample(num_logged));
   bool over_budget = false;
+  const StopSignalGuard signals;
   simulator.set_stop_predicate([&](const Context&) {
     over_budget = get_log().num_samples() >= max_samples;
-    return over_budget;
+    return over_budget || g_stop_requested.load();
   });
   const double t0 = simulator.get_context().get_time();
   SimulatorStatus status;
@@ -579,6 +626,12 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
     status = simulator.AdvanceTo(t0 + duration);
   } catch (const std::exception& e) {
     throw RunError{"simulate " + entry.name + ": the run stopped: " + e.what()};
+  }
+  if (g_stop_signal != 0) {
+    std::ostringstream why;
+    why << "simulate " << entry.name << ": stopped by " << SignalName(g_stop_signal)
+        << " at t = " << simulator.get_context().get_time() << " s; nothing written";
+    throw Interrupted{g_stop_signal, why.str()};
   }
   if (over_budget) {
     std::ostringstream why;
@@ -754,48 +807,6 @@ int CommandLimitCycle(const DiagramEntry& entry, const ParsedArgs& args, std::os
   return 0;
 }
 
-// SIGINT and SIGTERM during a sweep: the handler records the signal and asks the sweep to
-// stop (ParameterSweepOptions::stop); its points in progress finish, the computed ones are
-// written, and the tool exits with 128 + the signal. The handler is installed with
-// SA_RESETHAND, so a second signal takes its default action (ends the process at once).
-std::atomic<bool> g_stop_sweep{false};
-volatile std::sig_atomic_t g_stop_signal = 0;
-
-extern "C" void OnSweepSignal(int signal_number) {
-  g_stop_signal = signal_number;
-  g_stop_sweep.store(true);
-}
-
-class SweepSignalGuard {
- public:
-  SweepSignalGuard() {
-    g_stop_sweep.store(false);
-    g_stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = OnSweepSignal;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESETHAND;
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~SweepSignalGuard() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  SweepSignalGuard(const SweepSignalGuard&) = delete;
-  SweepSignalGuard& operator=(const SweepSignalGuard&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
-
-// A sweep stopped by a signal: exit status 128 + the signal, after its points are written.
-struct Interrupted {
-  int signal_number;
-  std::string message;
-};
-
 int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream& out) {
   if (args.params.empty())
     throw UsageError{"sweep needs at least one --param NAME=START:STOP:COUNT"};
@@ -884,15 +895,11 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
   options.finder = model->MakeFinderOptions();
   options.finder.jacobian.method = ParseJacobian(args.jacobian);
   options.num_threads = args.threads > 0 ? args.threads : 0;
-  options.stop = &g_stop_sweep;
+  options.stop = &g_stop_requested;
   const std::unique_ptr<Context> context = model->MakeContext();
-  ParameterSweepResult result;
-  int stop_signal = 0;
-  {
-    const SweepSignalGuard guard;
-    result = SweepParameters(model->get_system(), *context, options);
-    stop_signal = g_stop_signal;
-  }
+  // Signals stay caught until the results are written (so that no temporary file is left).
+  const StopSignalGuard signals;
+  const ParameterSweepResult result = SweepParameters(model->get_system(), *context, options);
   if (!result.succeeded()) throw RunError{"sweep " + entry.name + ": " + result.error};
   int converged = 0;
   for (const SweepPoint& p : result.points) converged += p.computed && p.summary.converged ? 1 : 0;
@@ -949,10 +956,10 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
     if (!args.csv.empty()) out << "wrote " << args.csv << "\n";
     if (!args.plot.empty() && !result.stopped) out << "plotted " << args.plot << "\n";
   }
-  if (result.stopped) {
-    const int signal_number = stop_signal != 0 ? stop_signal : SIGINT;
+  if (result.stopped || g_stop_signal != 0) {
+    const int signal_number = g_stop_signal != 0 ? g_stop_signal : SIGINT;
     std::ostringstream why;
-    why << "sweep " << entry.name << ": stopped by " << (signal_number == SIGTERM ? "SIGTERM" : "SIGINT")
+    why << "sweep " << entry.name << ": stopped by " << SignalName(signal_number)
         << " after " << result.num_computed() << " of " << result.points.size() << " points"
         << (args.csv.empty() ? "" : "; they are in " + args.csv)
         << (args.plot.empty() ? "" : "; no plot drawn");

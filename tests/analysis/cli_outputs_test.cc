@@ -361,6 +361,16 @@ TEST_F(CliOutputsTest, AnInterruptedSweepKeepsItsPointsAndExitsWithTheSignalsSta
   }
 }
 
+TEST_F(CliOutputsTest, AnInterruptedSimulationWritesNothingAndLeavesNoTemporaryFile) {
+  // 40000 s of van-der-pol take about 30 s; stopped after 1 s.
+  const int status = RunAndSignal({"simulate", "van-der-pol", "--set", "duration=40000",
+                                   "--csv", Path("v.csv"), "--plot", Path("v.png")},
+                                  SIGINT, 1.0);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by a signal: " << status;
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_TRUE(Names().empty());
+}
+
 // `poincare list > /dev/full`
 TEST(CliArgumentsTest, TheExecutableFailsWhenItsStandardOutputIsFull) {
   std::string command = std::string(POINCARE_CLI_PATH) + " list > /dev/full 2>/dev/null";

@@ -3,7 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <set>
+#include <unordered_map>
+#include <unordered_set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -110,7 +111,7 @@ void CheckTopology(const MultibodyDescription& d, const SourceLocator& where) {
                      std::string(urdf ? "<link>" : "LinkDescription") + ".");
   }
   // Link names: non-empty, unique, not the world.
-  std::map<std::string, int> link_index;
+  std::unordered_map<std::string, int> link_index;
   std::vector<std::string> link_names;
   for (int i = 0; i < static_cast<int>(d.links.size()); ++i) {
     const std::string& name = d.links[i].name;
@@ -130,8 +131,8 @@ void CheckTopology(const MultibodyDescription& d, const SourceLocator& where) {
     link_names.push_back(name);
   }
   // Joints: names unique; parent and child known; one parent per link.
-  std::set<std::string> joint_names;
-  std::map<std::string, int> parent_joint_of;  // child link -> joint index
+  std::unordered_set<std::string> joint_names;
+  std::unordered_map<std::string, int> parent_joint_of;  // child link -> joint index
   bool has_world_joint = false;
   for (int j = 0; j < static_cast<int>(d.joints.size()); ++j) {
     const JointDescription& joint = d.joints[j];
@@ -206,37 +207,43 @@ void CheckTopology(const MultibodyDescription& d, const SourceLocator& where) {
                      " have no parent joint; a tree has exactly one root link. Connect the "
                      "others with joints.");
   }
-  // Loops: every link must reach the root by following parents.
-  for (const LinkDescription& link : d.links) {
-    std::vector<std::string> path{link.name};
-    std::set<std::string> seen{link.name};
-    std::string current = link.name;
-    while (true) {
-      const auto it = parent_joint_of.find(current);
+  // Loops: every link must reach a root by following parents. Each link is walked once
+  // (state: 0 not seen, 1 on the current walk, 2 known to reach a root), so this is linear
+  // in the number of links however deep the tree is.
+  std::vector<int> state(d.links.size(), 0);
+  std::vector<int> path;
+  for (int start = 0; start < static_cast<int>(d.links.size()); ++start) {
+    path.clear();
+    int current = start;
+    while (state[current] == 0) {
+      state[current] = 1;
+      path.push_back(current);
+      const auto it = parent_joint_of.find(d.links[current].name);
       if (it == parent_joint_of.end()) break;  // reached a root link
       const std::string& parent = d.joints[it->second].parent_link;
       if (parent == kWorldLinkName) break;
-      if (!seen.insert(parent).second) {
-        // The cycle is the part of the path from `parent` on.
-        auto start = std::find(path.begin(), path.end(), parent);
+      current = link_index.at(parent);
+      if (state[current] == 1) {
+        // The cycle is the part of the walk from `current` on.
+        const auto first = std::find(path.begin(), path.end(), current);
         std::string cycle;
-        for (auto p = start; p != path.end(); ++p) cycle += Quoted(*p) + " -> ";
-        cycle += Quoted(parent);
-        Throw(where, where.WhereLink(parent) + ": kinematic loop: following parent joints " +
-                         "from link " + Quoted(parent) + " leads back to it (" + cycle +
+        for (auto p = first; p != path.end(); ++p) cycle += Quoted(d.links[*p].name) + " -> ";
+        const std::string& name = d.links[current].name;
+        cycle += Quoted(name);
+        Throw(where, where.WhereLink(name) + ": kinematic loop: following parent joints " +
+                         "from link " + Quoted(name) + " leads back to it (" + cycle +
                          "), so these links never reach the root; closed chains are not "
                          "supported. Remove a joint of the loop.");
       }
-      path.push_back(parent);
-      current = parent;
     }
+    for (const int link : path) state[link] = 2;
   }
 }
 
 void CheckDescription(const MultibodyDescription& d, const SourceLocator& where) {
   CheckTopology(d, where);
   const bool urdf = where.from_urdf;
-  std::map<std::string, const JointDescription*> parent_joint_of;
+  std::unordered_map<std::string, const JointDescription*> parent_joint_of;
   for (const JointDescription& joint : d.joints) parent_joint_of[joint.child_link] = &joint;
 
   if (!d.gravity_W.allFinite()) {
@@ -336,44 +343,43 @@ void CheckDescription(const MultibodyDescription& d, const SourceLocator& where)
                      FormatVector(d.gravity_W) +
                      " m/s^2 has a y component; expected gravity in the x-z plane.");
   }
-  std::map<std::string, Eigen::Matrix3d> R_WL;  // orientation at zero coordinates
-  // Resolve orientations along the tree, parents first (the tree is valid here).
-  std::map<std::string, const JointDescription*> joint_of = parent_joint_of;
-  std::vector<std::string> pending;
-  for (const LinkDescription& link : d.links) pending.push_back(link.name);
-  while (!pending.empty()) {
-    std::vector<std::string> next;
-    for (const std::string& name : pending) {
-      const auto it = joint_of.find(name);
-      if (it == joint_of.end()) {
-        R_WL[name] = Eigen::Matrix3d::Identity();
-        continue;
-      }
-      const JointDescription& joint = *it->second;
-      Eigen::Matrix3d R_WP = Eigen::Matrix3d::Identity();
-      if (joint.parent_link != kWorldLinkName) {
-        const auto p = R_WL.find(joint.parent_link);
-        if (p == R_WL.end()) {
-          next.push_back(name);
-          continue;
-        }
-        R_WP = p->second;
-      }
-      const Eigen::Matrix3d R_WC = R_WP * RotationFromRpy(joint.origin_rpy_rad);
-      R_WL[name] = R_WC;
-      if (!HasDof(joint.type)) continue;
-      const Eigen::Vector3d a_W = R_WC * joint.axis.normalized();
-      const bool revolute = joint.type != JointType::kPrismatic;
-      const double off_plane = revolute ? a_W.cross(y).norm() : std::abs(a_W.dot(y));
-      if (off_plane > 1e-9) {
-        Throw(where, where.WhereJoint(joint.name) + ": the model is planar (x-z plane) but " +
-                         "this " + JointTypeName(joint.type) + " joint's axis is " +
-                         FormatVector(a_W) + " in the world at zero coordinates; expected " +
-                         (revolute ? "(0, +-1, 0)" : "a direction with no y component") +
-                         ". Fix the axis or the joint origins' rpy, or set planar = false.");
-      }
+  // Orientations at zero coordinates, parents before children (the tree is valid here):
+  // from each root, down the joints, with an explicit stack (linear, any depth).
+  std::unordered_map<std::string, std::vector<const JointDescription*>> child_joints;
+  std::vector<const JointDescription*> stack;
+  for (const JointDescription& joint : d.joints) {
+    if (joint.parent_link == kWorldLinkName) {
+      stack.push_back(&joint);
+    } else {
+      child_joints[joint.parent_link].push_back(&joint);
     }
-    pending.swap(next);
+  }
+  std::unordered_map<std::string, Eigen::Matrix3d> R_WL;
+  for (const LinkDescription& link : d.links) {
+    if (parent_joint_of.count(link.name) != 0) continue;  // not a root
+    R_WL[link.name] = Eigen::Matrix3d::Identity();
+    for (const JointDescription* joint : child_joints[link.name]) stack.push_back(joint);
+  }
+  while (!stack.empty()) {
+    const JointDescription& joint = *stack.back();
+    stack.pop_back();
+    const Eigen::Matrix3d R_WP = joint.parent_link == kWorldLinkName
+                                     ? Eigen::Matrix3d::Identity()
+                                     : R_WL.at(joint.parent_link);
+    const Eigen::Matrix3d R_WC = R_WP * RotationFromRpy(joint.origin_rpy_rad);
+    R_WL[joint.child_link] = R_WC;
+    for (const JointDescription* child : child_joints[joint.child_link]) stack.push_back(child);
+    if (!HasDof(joint.type)) continue;
+    const Eigen::Vector3d a_W = R_WC * joint.axis.normalized();
+    const bool revolute = joint.type != JointType::kPrismatic;
+    const double off_plane = revolute ? a_W.cross(y).norm() : std::abs(a_W.dot(y));
+    if (off_plane > 1e-9) {
+      Throw(where, where.WhereJoint(joint.name) + ": the model is planar (x-z plane) but " +
+                       "this " + JointTypeName(joint.type) + " joint's axis is " +
+                       FormatVector(a_W) + " in the world at zero coordinates; expected " +
+                       (revolute ? "(0, +-1, 0)" : "a direction with no y component") +
+                       ". Fix the axis or the joint origins' rpy, or set planar = false.");
+    }
   }
 }
 

@@ -4,8 +4,8 @@
 
 #include "poincare/systems/multibody/multibody_model.h"
 
+#include <algorithm>
 #include <cmath>
-#include <functional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -15,6 +15,7 @@
 #include <Simbody.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include "poincare/systems/multibody/internal/description_check.h"
 #include "poincare/systems/multibody/internal/urdf_io_internal.h"
@@ -23,6 +24,7 @@ namespace poincare {
 
 using multibody_internal::FormatDouble;
 using multibody_internal::RotationFromRpy;
+using multibody_internal::SourceLocator;
 
 // ---------------------------------------------------------------------------------------
 // Internals.
@@ -30,7 +32,10 @@ using multibody_internal::RotationFromRpy;
 namespace multibody_internal {
 
 struct ModelData {
-  explicit ModelData(const MultibodyDescription& d);
+  /// Builds the Simbody system. `where` says where the elements are, for the messages.
+  /// @throws std::invalid_argument if the mass matrix at the default configuration is not
+  ///         positive definite.
+  ModelData(const MultibodyDescription& d, const SourceLocator& where);
   ModelData(const ModelData&) = delete;
   ModelData& operator=(const ModelData&) = delete;
 
@@ -113,9 +118,164 @@ Eigen::Matrix3d PlanarFrameInWorld() {
   return R;
 }
 
+// Throws unless M(q0), at the default configuration q0 (every joint coordinate 0, the
+// floating base at the identity), is positive definite. O(n): M is positive definite iff
+// every mobilizer's articulated inertia D = H^T P H (the pivots of the articulated-body
+// factorization of M) is. The D of a direction with no inertia (a point mass on its own
+// joint axis) is 0, or rounding of the order of 1e-16 times the D of the links beyond it;
+// so a D below 1e-14 times the largest D of the model is taken as no inertia. A
+// multi-coordinate D (a floating base) is scaled by its diagonal and its smallest
+// eigenvalue must exceed 1e-12. Simbody refuses to invert a singular multi-coordinate D;
+// then M itself is decomposed (for models of up to 2000 coordinates) to name the direction.
+void CheckMassMatrixIsPositiveDefinite(const ModelData& m, const std::vector<int>& link_of_mobod,
+                                       const std::vector<int>& parent_joint,
+                                       const SourceLocator& where) {
+  using Matrix6 = Eigen::Matrix<double, 6, 6>;
+  const auto to_eigen_mat = [](const SimTK::SpatialMat& S) {
+    Matrix6 out;
+    for (int bi = 0; bi < 2; ++bi)
+      for (int bj = 0; bj < 2; ++bj)
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) out(3 * bi + r, 3 * bj + c) = S(bi, bj)(r, c);
+    return out;
+  };
+  if (m.nv == 0) return;
+  SimTK::State state = m.default_state;
+  m.system.realize(state, SimTK::Stage::Position);
+  const int num_bodies = m.matter.getNumBodies();
+  std::vector<int> link_of_u(m.nv, -1);
+  for (int b = 1; b < num_bodies; ++b) {
+    const SimTK::MobilizedBody& body = m.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(b));
+    for (int k = 0; k < body.getNumU(state); ++k) {
+      link_of_u[body.getFirstUIndex(state) + k] = link_of_mobod[b];
+    }
+  }
+  // `u` has no inertia: `amount` says how little.
+  const auto fail = [&](int u, const std::string& amount) {
+    const int link = link_of_u[u];
+    const std::string& link_name = m.description.links[link].name;
+    const std::string subject =
+        parent_joint[link] < 0
+            ? where.WhereLink(link_name) + " (the floating base), velocity '" +
+                  m.velocity_names[u] + "'"
+            : where.WhereJoint(m.description.joints[parent_joint[link]].name);
+    throw std::invalid_argument(
+        where.function + ": " + subject +
+        ": the mass matrix is singular at the default configuration (every joint "
+        "coordinate 0): this coordinate moves no inertia (" + amount +
+        "), so its acceleration is undefined. Link '" + link_name +
+        "', with the links beyond it, has no inertia in this direction: for example a "
+        "point mass (zero <inertia>) whose centre of mass is on its own joint axis. Give "
+        "the link an inertia about the axis, move its centre of mass off the axis, or make "
+        "the joint fixed.");
+  };
+  try {
+    m.matter.realizeArticulatedBodyInertias(state);
+  } catch (const std::exception& e) {
+    if (m.nv <= 2000) {
+      SimTK::Matrix M_simtk;
+      m.matter.calcM(state, M_simtk);
+      Eigen::MatrixXd M(m.nv, m.nv);
+      for (int i = 0; i < m.nv; ++i)
+        for (int j = 0; j < m.nv; ++j) M(i, j) = M_simtk(i, j);
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(M);
+      if (eig.info() == Eigen::Success) {
+        Eigen::Index u = 0;
+        eig.eigenvectors().col(0).cwiseAbs().maxCoeff(&u);
+        fail(static_cast<int>(u), "the smallest eigenvalue of the mass matrix is " +
+                                      FormatDouble(eig.eigenvalues()[0]) + ", the largest " +
+                                      FormatDouble(eig.eigenvalues()[m.nv - 1]) +
+                                      ", and this coordinate has the largest share of its "
+                                      "eigenvector");
+      }
+    }
+    throw std::invalid_argument(where.function + ": " + where.source +
+                                ": the mass matrix is singular at the default configuration "
+                                "(Simbody: " + e.what() + ").");
+  }
+  std::vector<Eigen::MatrixXd> D(num_bodies);
+  double largest = 0.0;
+  for (int b = 1; b < num_bodies; ++b) {
+    const SimTK::MobilizedBodyIndex index(b);
+    const SimTK::MobilizedBody& body = m.matter.getMobilizedBody(index);
+    const int nu = body.getNumU(state);
+    Eigen::MatrixXd H(6, nu);  // the hinge matrix, in Ground
+    for (int k = 0; k < nu; ++k) {
+      const SimTK::SpatialVec h = body.getHCol(state, SimTK::MobilizerUIndex(k));
+      H.col(k) << h[0][0], h[0][1], h[0][2], h[1][0], h[1][1], h[1][2];
+    }
+    const Matrix6 P = to_eigen_mat(m.matter.getArticulatedBodyInertia(state, index).toSpatialMat());
+    D[b] = H.transpose() * P * H;
+    for (int k = 0; k < nu; ++k) {
+      if (std::isfinite(D[b](k, k))) largest = std::max(largest, D[b](k, k));
+    }
+  }
+  const auto unit = [&](int link) {
+    return parent_joint[link] >= 0 &&
+                   m.description.joints[parent_joint[link]].type == JointType::kPrismatic
+               ? " kg"
+               : " kg m^2";
+  };
+  // Outboard bodies first (a child's index is above its parent's): a singular child makes
+  // its ancestors' articulated inertias non-finite, and the child is the one to name.
+  for (int b = num_bodies - 1; b >= 1; --b) {
+    const Eigen::Index nu = D[b].cols();
+    if (nu == 0) continue;
+    const int u0 = m.matter.getMobilizedBody(SimTK::MobilizedBodyIndex(b)).getFirstUIndex(state);
+    for (Eigen::Index k = 0; k < nu; ++k) {
+      if (!(D[b](k, k) > 1e-14 * largest) || !std::isfinite(D[b](k, k))) {
+        fail(u0 + static_cast<int>(k),
+             "its articulated inertia is " + FormatDouble(D[b](k, k)) +
+                 (nu == 1 ? unit(link_of_mobod[b]) : "") + ", the largest in the model " +
+                 FormatDouble(largest));
+      }
+    }
+    if (nu == 1) continue;
+    const Eigen::VectorXd s = D[b].diagonal().cwiseSqrt().cwiseInverse();
+    const Eigen::MatrixXd D_scaled = s.asDiagonal() * D[b] * s.asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(D_scaled);
+    if (eig.info() != Eigen::Success || !(eig.eigenvalues()[0] > 1e-12)) {
+      Eigen::Index k = 0;
+      if (eig.info() == Eigen::Success) eig.eigenvectors().col(0).cwiseAbs().maxCoeff(&k);
+      fail(u0 + static_cast<int>(k),
+           "the articulated inertia of the base, scaled by its diagonal, has the smallest "
+           "eigenvalue " + FormatDouble(eig.eigenvalues()[0]));
+    }
+  }
+}
+
 }  // namespace
 
-ModelData::ModelData(const MultibodyDescription& d)
+namespace {
+
+// Simbody checks its own invariants (an inertia's triangle inequality after each shift,
+// for example) and throws SimTK exceptions; with masses and inertias far apart in
+// magnitude, rounding can break them. Turned into a located message.
+[[noreturn]] void ThrowSimbodyRefused(const MultibodyDescription& d, const SourceLocator& where,
+                                      const std::string& what) {
+  const LinkDescription* heaviest = nullptr;
+  const LinkDescription* lightest = nullptr;
+  for (const LinkDescription& link : d.links) {
+    if (!(link.mass_kg > 0.0)) continue;
+    if (heaviest == nullptr || link.mass_kg > heaviest->mass_kg) heaviest = &link;
+    if (lightest == nullptr || link.mass_kg < lightest->mass_kg) lightest = &link;
+  }
+  std::string hint;
+  std::string subject = where.source;
+  if (heaviest != nullptr && heaviest->mass_kg > 1e12 * lightest->mass_kg) {
+    subject = where.WhereLink(heaviest->name);
+    hint = " The masses range from " + FormatDouble(lightest->mass_kg) + " kg (link '" +
+           lightest->name + "') to " + FormatDouble(heaviest->mass_kg) +
+           " kg (this link): double precision cannot combine values so far apart. Check "
+           "the units.";
+  }
+  throw std::invalid_argument(where.function + ": " + subject +
+                              ": Simbody cannot build the model (" + what + ")." + hint);
+}
+
+}  // namespace
+
+ModelData::ModelData(const MultibodyDescription& d, const SourceLocator& where) try
     : description(d),
       matter(system) {
   const int num_links = static_cast<int>(d.links.size());
@@ -150,12 +310,9 @@ ModelData::ModelData(const MultibodyDescription& d)
     return SimTK::Body::Rigid(SimTK::MassProperties(l.mass_kg, com, I_origin));
   };
 
-  // Depth-first, pre-order: a link, then its children in joint order.
-  std::function<void(int, SimTK::MobilizedBodyIndex)> add_joint;
-  const auto add_children = [&](int link) {
-    for (int j : child_joints[link]) add_joint(j, link_mobod[link]);
-  };
-  add_joint = [&](int j, SimTK::MobilizedBodyIndex parent_index) {
+  // Depth-first, pre-order: a link, then its children in joint order. An explicit stack,
+  // not recursion, so that a chain of any length does not overflow the call stack.
+  const auto add_joint = [&](int j, SimTK::MobilizedBodyIndex parent_index) {
     SimTK::MobilizedBody& parent = matter.updMobilizedBody(parent_index);
     const JointDescription& joint = d.joints[j];
     const int child = link_index.at(joint.child_link);
@@ -189,12 +346,30 @@ ModelData::ModelData(const MultibodyDescription& d)
       }
     }
     link_mobod[child] = index;
-    add_children(child);
+    return child;
+  };
+  // Joints still to add, with their parent's mobilized body; the top is added next.
+  std::vector<std::pair<int, SimTK::MobilizedBodyIndex>> pending;
+  const auto push_children = [&](int link) {
+    const std::vector<int>& joints = child_joints[link];
+    for (auto it = joints.rbegin(); it != joints.rend(); ++it) {
+      pending.emplace_back(*it, link_mobod[link]);
+    }
+  };
+  const auto add_pending = [&]() {
+    while (!pending.empty()) {
+      const auto [j, parent_index] = pending.back();
+      pending.pop_back();
+      push_children(add_joint(j, parent_index));
+    }
   };
 
   SimTK::MobilizedBody& ground = matter.updGround();
   if (!world_joints.empty()) {
-    for (int j : world_joints) add_joint(j, SimTK::GroundIndex);
+    for (auto it = world_joints.rbegin(); it != world_joints.rend(); ++it) {
+      pending.emplace_back(*it, SimTK::GroundIndex);
+    }
+    add_pending();
   } else {
     int root = -1;
     for (int i = 0; i < num_links; ++i) {
@@ -213,7 +388,8 @@ ModelData::ModelData(const MultibodyDescription& d)
                   .getMobilizedBodyIndex();
     }
     link_mobod[root] = index;
-    add_children(root);
+    push_children(root);
+    add_pending();
   }
 
   default_state = system.realizeTopology();
@@ -269,6 +445,12 @@ ModelData::ModelData(const MultibodyDescription& d)
       mass_values.push_back(l.mass_kg);
     }
   }
+
+  std::vector<int> link_of_mobod(matter.getNumBodies(), -1);
+  for (int i = 0; i < num_links; ++i) link_of_mobod[link_mobod[i]] = i;
+  CheckMassMatrixIsPositiveDefinite(*this, link_of_mobod, parent_joint, where);
+} catch (const SimTK::Exception::Base& e) {
+  ThrowSimbodyRefused(d, where, e.getMessageText());
 }
 
 // ---------------------------------------------------------------------------------------
@@ -369,23 +551,27 @@ MultibodyModel::MultibodyModel(std::shared_ptr<const ModelData> impl) : impl_(st
 MultibodyModel::~MultibodyModel() = default;
 
 MultibodyModel::MultibodyModel(const MultibodyDescription& description) {
-  multibody_internal::CheckDescription(
-      description,
-      multibody_internal::MakeCodeLocator("MultibodyModel::MultibodyModel()", description));
-  impl_ = std::make_shared<const ModelData>(description);
+  const multibody_internal::SourceLocator where =
+      multibody_internal::MakeCodeLocator("MultibodyModel::MultibodyModel()", description);
+  multibody_internal::CheckDescription(description, where);
+  impl_ = std::make_shared<const ModelData>(description, where);
 }
 
 MultibodyModel MultibodyModel::FromUrdfFile(const std::string& path, const UrdfOptions& options) {
   const std::string function = "MultibodyModel::FromUrdfFile()";
-  return MultibodyModel(std::make_shared<const ModelData>(multibody_internal::ReadUrdf(
-      multibody_internal::ReadFileOrThrow(path, function), options, function,
-      "'" + path + "'")));
+  multibody_internal::SourceLocator where;
+  MultibodyDescription description = multibody_internal::ReadUrdf(
+      multibody_internal::ReadFileOrThrow(path, function), options, function, "'" + path + "'",
+      &where);
+  return MultibodyModel(std::make_shared<const ModelData>(description, where));
 }
 
 MultibodyModel MultibodyModel::FromUrdfString(const std::string& xml,
                                               const UrdfOptions& options) {
-  return MultibodyModel(std::make_shared<const ModelData>(multibody_internal::ReadUrdf(
-      xml, options, "MultibodyModel::FromUrdfString()", "<string>")));
+  multibody_internal::SourceLocator where;
+  MultibodyDescription description = multibody_internal::ReadUrdf(
+      xml, options, "MultibodyModel::FromUrdfString()", "<string>", &where);
+  return MultibodyModel(std::make_shared<const ModelData>(description, where));
 }
 
 // ---------------------------------------------------------------------------------------

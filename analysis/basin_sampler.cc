@@ -120,7 +120,9 @@ BasinResult BasinSampler::Sample(const Context& template_context) const {
   result.num_threads = threads;
 
   auto run = [&](int k) {
+    if (options_.stop != nullptr && options_.stop->load(std::memory_order_relaxed)) return;
     BasinSample& sample = result.samples[k];
+    sample.computed = true;
     sample.start = starts[k];
     sample.end = starts[k];
     try {
@@ -164,6 +166,10 @@ BasinResult BasinSampler::Sample(const Context& template_context) const {
   }
   result.counts.assign(options_.cycles.size(), 0);
   for (const BasinSample& s : result.samples) {
+    if (!s.computed) {
+      result.stopped = true;
+      continue;
+    }
     if (s.cycle >= 0) ++result.counts[s.cycle];
     if (s.cycle == BasinSample::kNone) ++result.num_none;
     if (s.cycle == BasinSample::kNoReturn) ++result.num_no_return;
@@ -181,6 +187,7 @@ std::string BasinResult::ToCsv() const {
   for (const std::string& n : coordinate_names) out << ",end:" << n;
   out << ",message\n";
   for (const BasinSample& s : samples) {
+    if (!s.computed) continue;
     for (int i = 0; i < s.start.size(); ++i) out << s.start[i] << ",";
     out << s.cycle << "," << s.crossings << "," << s.time_sec;
     for (int i = 0; i < s.end.size(); ++i) out << "," << s.end[i];
@@ -203,11 +210,12 @@ JsonValue BasinResult::ToJson() const {
   for (int c : counts) counts_json.Append(c);
   out.Set("coordinate_names", names).Set("counts", counts_json).Set("none", num_none)
       .Set("no_return", num_no_return).Set("threads", num_threads)
-      .Set("wall_time_sec", wall_time_in_seconds);
+      .Set("wall_time_sec", wall_time_in_seconds).Set("stopped", stopped);
   if (!error.empty()) out.Set("error", error);
   JsonValue list = JsonValue::Array();
   for (const BasinSample& s : samples)
-    list.Append(JsonValue::Object().Set("start", s.start).Set("end", s.end).Set("cycle", s.cycle)
+    if (s.computed)
+      list.Append(JsonValue::Object().Set("start", s.start).Set("end", s.end).Set("cycle", s.cycle)
                     .Set("crossings", s.crossings).Set("time", s.time_sec).Set("message", s.message));
   out.Set("samples", list);
   return out;

@@ -17,6 +17,7 @@
 ///
 /// Cost: up to max_crossings return-map evaluations per sample. Units: SI.
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,10 @@ struct BasinSamplerOptions {
   ReturnMapOptions map_options{};
   /// Threads; 0: std::thread::hardware_concurrency().
   int num_threads = 0;
+  /// Optional: when it becomes true (a signal handler may set it), no further sample is
+  /// started; the samples in progress finish, and the result has `stopped` set and keeps
+  /// every sample computed so far (BasinSample::computed). Not owned.
+  const std::atomic<bool>* stop = nullptr;
 
   bool IsValid(std::string* why) const;
 };
@@ -64,6 +69,8 @@ struct BasinSample {
   /// The cycle index reached, or one of these.
   static constexpr int kNone = -1;     ///< No known cycle within max_crossings.
   static constexpr int kNoReturn = -2; ///< The orbit stopped returning (or a run failed).
+  /// False for a sample the sampler did not reach (it was stopped first).
+  bool computed = false;
   Eigen::VectorXd start;
   Eigen::VectorXd end;  ///< The last point on the section.
   int cycle = kNone;
@@ -83,10 +90,16 @@ struct BasinResult {
   int num_threads = 0;
   double wall_time_in_seconds = -1.0;
   std::string error;  ///< Set if the sampling could not start.
+  /// The sampling was stopped (BasinSamplerOptions::stop) before every sample was computed;
+  /// the counts are of the computed samples.
+  bool stopped = false;
 
   bool succeeded() const { return error.empty(); }
-  /// Columns: start coordinates, cycle, crossings, time_sec, end coordinates, message.
+  /// Columns: start coordinates, cycle, crossings, time_sec, end coordinates, message; one
+  /// row per computed sample.
   std::string ToCsv() const;
+  /// Writes ToCsv() through an OutputFile (a failed write leaves no partial file).
+  /// @throws std::exception if the file cannot be written completely.
   void WriteCsv(const std::string& path) const;
   JsonValue ToJson() const;
 };

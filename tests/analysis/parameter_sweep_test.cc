@@ -270,6 +270,15 @@ TEST(BasinSamplerTest, VanDerPolStartsAllReachTheCycle) {
   EXPECT_EQ(result.counts[0], 5);
   EXPECT_GT(result.samples[0].crossings, result.samples[2].crossings);
   EXPECT_THAT(result.ToCsv(), ::testing::StartsWith("start:x,cycle,crossings,time_sec,end:x,message\n"));
+  // Stopped before it starts (as by a signal): no sample computed, none in the table.
+  std::atomic<bool> stop{true};
+  BasinSamplerOptions stopped_options = options;
+  stopped_options.stop = &stop;
+  const BasinResult stopped = BasinSampler(vdp, stopped_options).Sample(*cycle_context);
+  EXPECT_TRUE(stopped.stopped);
+  EXPECT_EQ(stopped.counts[0], 0);
+  EXPECT_EQ(stopped.ToCsv(), "start:x,cycle,crossings,time_sec,end:x,message\n");
+  EXPECT_THAT(stopped.ToJson().Dump(), ::testing::HasSubstr("\"stopped\":true"));
 }
 
 TEST(BasinSamplerTest, RandomJugglerStartsEndOutOfPhase) {

@@ -855,8 +855,8 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
     if (num_points > static_cast<double>(kMaxSweepPoints)) {
       std::ostringstream why;
       why << "the sweep's grid has " << std::setprecision(6) << num_points << " points or more; "
-          << "at most " << kMaxSweepPoints << " (each keeps its summary and its cycle, about "
-          << "10 kB)";
+          << "at most " << kMaxSweepPoints << " (each point is a limit-cycle search and keeps "
+          << "its summary and its cycle)";
       throw UsageError{why.str()};
     }
     specs.push_back({name, SweepAxis::Linspace(start, stop, static_cast<int>(count))});

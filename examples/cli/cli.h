@@ -38,8 +38,10 @@
 ///    from the diagram's measured samples per simulated second (builtin_diagrams.cc), and a
 ///    run whose log outgrows the budget anyway (other parameters, a stiffer run) stops with
 ///    status 1 saying so.
-///  - sweep: at most kMaxSweepPoints grid points in all (each keeps its summary and its
-///    cycle's context, about 10 kB), and at most that many per axis.
+///  - sweep: at most kMaxSweepPoints grid points in all, and at most that many per axis.
+///    Each point keeps its summary and its cycle's context: measured 1.8 kB a point for
+///    juggler-map (maximum resident size of 1000 and 10000 points), more for a diagram with
+///    a larger state; a limit-cycle search per point also takes 10 ms to seconds.
 ///
 /// Units: SI, as each parameter's description says.
 

@@ -327,6 +327,15 @@ TEST(UrdfReaderTest, UnreadableFileSaysPermissionDenied) {
                      "': Permission denied"));
 }
 
+TEST(UrdfReaderTest, PathThroughAFileSaysNotADirectory) {
+  // The system's reason, whoever runs the test (root reads unreadable files).
+  const std::string file = TempPath("urdf_reader_test_plain.urdf");
+  std::ofstream(file) << ArmUrdf();
+  EXPECT_THAT([&] { ReadUrdfFile(file + "/robot.urdf"); },
+              Throws("ReadUrdfFile(): cannot open the URDF file '" + file +
+                     "/robot.urdf': Not a directory"));
+}
+
 TEST(UrdfReaderTest, MissingFileSaysNoSuchFile) {
   EXPECT_THAT([] { ReadUrdfFile("/nonexistent/robot.urdf"); },
               Throws("cannot open the URDF file '/nonexistent/robot.urdf': No such file or "

@@ -35,6 +35,14 @@ Destination Resolve(const std::string& path) {
   }
   std::error_code ec;
   fs::path target(path);
+  // /dev/stdout and /proc/self/fd/N are links to whatever the descriptor is open on (a
+  // redirected output file): written in place, never replaced.
+  if ((path.rfind("/dev/", 0) == 0 || path.rfind("/proc/", 0) == 0) && fs::exists(target, ec)) {
+    d.target = path;
+    d.direct = !fs::is_directory(target, ec);
+    if (!d.direct) d.error = "it is a folder";
+    return d;
+  }
   if (fs::is_symlink(fs::symlink_status(target, ec))) {
     const fs::path canonical = fs::weakly_canonical(target, ec);
     if (!ec) target = canonical;
@@ -77,6 +85,20 @@ std::string MakeTemporary(const std::string& folder, const std::string& target) 
   (void)::fchmod(fd, 0666 & ~mask);
   ::close(fd);
   return std::string(buffer.data());
+}
+
+// The descriptor that /dev/stdout, /dev/stderr, /dev/fd/N or /proc/self/fd/N names, or -1.
+int OwnDescriptor(const std::string& path) {
+  if (path == "/dev/stdout") return 1;
+  if (path == "/dev/stderr") return 2;
+  for (const char* prefix : {"/dev/fd/", "/proc/self/fd/"}) {
+    const std::string p(prefix);
+    if (path.rfind(p, 0) != 0 || path.size() == p.size() || path.size() > p.size() + 6) continue;
+    const std::string digits = path.substr(p.size());
+    if (digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    return std::stoi(digits);
+  }
+  return -1;
 }
 
 std::string ErrnoText(int error) {
@@ -138,7 +160,16 @@ OutputFile::OutputFile(std::string path, std::string function)
                           ErrnoText(errno), ").");
   }
   errno = 0;
-  fd_ = ::open(d.direct ? target_.c_str() : temporary_.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  // The process's own streams are written through their descriptor (a copy of it), so that
+  // the text shares its position with what else goes there; another device or a pipe is
+  // appended to, never truncated.
+  const int own = OwnDescriptor(path_);
+  if (own >= 0) {
+    fd_ = ::fcntl(own, F_DUPFD_CLOEXEC, 3);
+  } else {
+    fd_ = d.direct ? ::open(target_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC)
+                   : ::open(temporary_.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  }
   if (fd_ < 0) Fail("cannot open it (" + ErrnoText(errno) + ")");
   buffer_ = std::make_unique<Buffer>(fd_);
   stream_.rdbuf(buffer_.get());

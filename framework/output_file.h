@@ -9,8 +9,9 @@
 /// has been completely written, flushed and closed without an error. If anything fails, the
 /// temporary file is removed and `path` keeps its previous content (or stays absent).
 ///
-/// A `path` that exists and is not a regular file (a character device such as /dev/stdout
-/// or /dev/full, a named pipe) is written directly instead, since it cannot be replaced;
+/// A `path` that exists and is not a regular file (a character device such as /dev/full, a
+/// named pipe), or that exists under /dev or /proc (/dev/stdout is a link to whatever the
+/// output is redirected to), is written directly instead, since it must not be replaced;
 /// its stream is checked all the same. A symbolic link is followed: its target is replaced,
 /// not the link. The new file gets the usual permissions (0666 less the umask).
 ///

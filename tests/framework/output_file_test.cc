@@ -2,7 +2,10 @@
 // write is an exception naming the file, and never leaves a partial file under its name.
 #include "poincare/framework/output_file.h"
 
+#include <fcntl.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <filesystem>
@@ -135,6 +138,26 @@ TEST_F(OutputFileTest, AFolderThatDoesNotExistOrCannotHoldFilesIsNamed) {
   EXPECT_EQ(CheckOutputPath((dir_ / "ok.csv").string()), "");
   EXPECT_EQ(CheckOutputPath("/dev/null"), "");
   EXPECT_EQ(Names(), std::vector<std::string>{});  // the probe removed its file
+}
+
+TEST_F(OutputFileTest, StandardOutputRedirectedToAFileIsWrittenInPlace) {
+  // /dev/stdout -> /proc/self/fd/1 -> the file: replacing the file would detach the output.
+  const fs::path path = dir_ / "redirected.txt";
+  const int saved = ::dup(1);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ASSERT_GE(fd, 0);
+  ::dup2(fd, 1);
+  ::close(fd);
+  struct stat info_before {};
+  ::stat(path.c_str(), &info_before);
+  MakeLog(2).WriteCsv("/dev/stdout");
+  ::fflush(stdout);
+  ::dup2(saved, 1);
+  ::close(saved);
+  struct stat info_after {};
+  ::stat(path.c_str(), &info_after);
+  EXPECT_EQ(info_before.st_ino, info_after.st_ino);  // the same file, not a replacement
+  EXPECT_THAT(Read(path), HasSubstr("time_sec,a,b,c\n"));
 }
 
 TEST_F(OutputFileTest, ASymbolicLinkIsWrittenThrough) {

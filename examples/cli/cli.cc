@@ -528,6 +528,9 @@ class StopSignalGuard {
     action.sa_flags = SA_RESETHAND;
     sigaction(SIGINT, &action, &old_int_);
     sigaction(SIGTERM, &action, &old_term_);
+    // A signal the tool was started ignoring (a background job's SIGINT) stays ignored.
+    if (old_int_.sa_handler == SIG_IGN) sigaction(SIGINT, &old_int_, nullptr);
+    if (old_term_.sa_handler == SIG_IGN) sigaction(SIGTERM, &old_term_, nullptr);
   }
   ~StopSignalGuard() {
     sigaction(SIGINT, &old_int_, nullptr);
@@ -561,10 +564,19 @@ bool SimulateWithModelReport(const DiagramEntry& entry, const ParameterValues& v
     data = scratch->path();
   }
   std::optional<CliSimulateReport> report;
-  try {
-    report = model.Simulate(data);
-  } catch (const std::exception& e) {
-    throw RunError{"simulate " + entry.name + ": " + e.what()};
+  {
+    // The model's run cannot be stopped part-way: a signal is held until it returns (a second
+    // one ends the process), so that the temporary files are removed.
+    const StopSignalGuard signals;
+    try {
+      report = model.Simulate(data);
+    } catch (const std::exception& e) {
+      throw RunError{"simulate " + entry.name + ": " + e.what()};
+    }
+    if (g_stop_signal != 0)
+      throw Interrupted{g_stop_signal, "simulate " + entry.name + ": stopped by " +
+                                           SignalName(g_stop_signal) + " after the run" +
+                                           (args.csv.empty() ? "" : "; " + args.csv + " was written")};
   }
   if (!report.has_value()) return false;
   if (!args.plot.empty()) {

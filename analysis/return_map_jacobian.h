@@ -10,9 +10,17 @@
 /// fixed_step_sec^4), plus the state error of a crossing isolated to event_time_tolerance_sec
 /// on an orbit of period T, which moves the crossing point by |x'| dt, about |x| dt / T. A
 /// central difference has truncation error ~ eta^2 |P'''| and noise error ~ eps_sim / eta;
-/// eta = cbrt(eps_sim) balances them, so the Jacobian is good to about eps_sim^(2/3) relative:
-/// 1e-8 for the finder's default 1e-12 tolerances. For a discrete-update section (no
-/// integration) eps_sim is the machine epsilon and eta is 6e-6.
+/// eta = cbrt(eps_sim) balances them when |P'''| is of the order of |P'|, and the Jacobian is
+/// then good to about eps_sim^(2/3) relative: 1e-8 for the finder's default 1e-12 tolerances.
+/// A strongly curved map is worse: on the simplest walker's gaits the truncation error at
+/// eta = 1e-4 is 3e-6 relative. ExtrapolateReturnMapJacobian() (which the finder uses at the
+/// fixed point) removes the h^2 term with steps h / 2 and h / 4 and estimates the error that
+/// remains (1e-9 there). For a discrete-update section (no integration) eps_sim is the machine
+/// epsilon and eta is 6e-6.
+///
+/// Smoothness. Each perturbed run's event sequence (GetEventSequence(), return_map.h) is
+/// compared with the nominal run's; where they differ the map is not smooth at the point and,
+/// with require_same_events, the Jacobian fails saying which coordinate, direction and event.
 ///
 /// Variational equations with saltation matrices (JacobianMethod::kVariational). Along the
 /// simulated orbit the sensitivity Phi = dz(t)/dz(0) of the extended state

@@ -17,9 +17,11 @@ struct EventRecord {
   std::string system_path;     ///< Its system's path ("diagram/hopper1"); empty for witnesses.
   Eigen::VectorXd state_before;  ///< Continuous state of the whole system at t*, before reset.
   Eigen::VectorXd state_after;   ///< ... and after the reset (equal for a witness).
-  /// The width [s] of the final bracket of this guard's own crossing: the true crossing is
-  /// within it before time_sec. At most the event time tolerance, unless t is so large
-  /// that doubles near it are spaced more widely.
+  /// The width [s] of the final bracket of this guard's own crossing: the crossing of the
+  /// integrated trajectory (the dense output) is within it before time_sec; the error of
+  /// the trajectory itself (integration, and the rounding of t, carried through resets) is
+  /// not included. At most the event time tolerance, unless t is so large that doubles
+  /// near it are spaced more widely.
   double isolation_width_sec{};
 };
 

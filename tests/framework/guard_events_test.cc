@@ -16,34 +16,16 @@
 #include "poincare/framework/leaf_system.h"
 #include "poincare/framework/simulator.h"
 #include "poincare/testing/matchers.h"
+#include "test_systems.h"
 
 namespace poincare {
 namespace {
 
 using poincare::testing::ThrowsWithMessage;
+using test::Ball;
+using test::TightOptions;
 constexpr double kGravity = 9.81;  // [m/s^2]
 
-// A ball over a floor at height 0: x'' = -g; guard "floor" on x with `direction` and the
-// reset v <- -e v. State (x, v) [m, m/s].
-class Ball final : public LeafSystem {
- public:
-  Ball(double restitution, double height, CrossingDirection direction,
-       double initial_velocity = 0.0) {
-    DeclareContinuousState(Eigen::Vector2d(height, initial_velocity), {"x", "v"});
-    DeclareGuard(
-        "floor", direction, [](const LeafContext& c) { return c.get_continuous_state()[0]; },
-        [restitution](LeafContext* c) {
-          Eigen::VectorXd& x = c->GetMutableContinuousState();
-          x[1] = -restitution * x[1];
-        });
-  }
-
- private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
-    (*xdot)[0] = c.get_continuous_state()[1];
-    (*xdot)[1] = -kGravity;
-  }
-};
 
 // x' = 1 from x(0) = 0 (so x = t), with rising guards g_k(x) and no resets.
 class Clock final : public LeafSystem {
@@ -63,12 +45,6 @@ class Clock final : public LeafSystem {
   }
 };
 
-SimulatorOptions TightOptions() {
-  SimulatorOptions options;
-  options.integrator.relative_tolerance = 1e-12;
-  options.integrator.absolute_tolerance = 1e-12;
-  return options;
-}
 
 // Impact times of a ball dropped from rest at h0 with restitution e: t1 = sqrt(2 h0 / g),
 // then each flight lasts 2 e^k v1 / g with v1 = g t1.
@@ -472,6 +448,25 @@ TEST(GuardEventTest, AnExceptionFromAGuardFunctionNamesTheGuardAndTime) {
     EXPECT_NE(what.find("Simulator::AdvanceTo(): at t = 0."), std::string::npos) << what;
     EXPECT_NE(what.find("terrain map ends"), std::string::npos) << what;
   }
+}
+
+TEST(GuardEventTest, AFiniteTimeBlowUpIsReportedAsADivergence) {
+  // x' = x^2 from x(0) = 1: x = 1 / (1 - t) blows up at t = 1 s.
+  class BlowUp final : public LeafSystem {
+   public:
+    BlowUp() { DeclareContinuousState(Eigen::VectorXd::Ones(1), {"x"}); }
+
+   private:
+    void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+      (*xdot)[0] = c.get_continuous_state()[0] * c.get_continuous_state()[0];
+    }
+  };
+  BlowUp system;
+  Simulator simulator(system, TightOptions());
+  const SimulatorStatus status = simulator.AdvanceTo(2.0);
+  ASSERT_FALSE(status.succeeded());
+  EXPECT_THAT(status.FormatMessage(), ::testing::HasSubstr("the solution diverged"));
+  EXPECT_NEAR(status.time_sec(), 1.0, 1e-6);
 }
 
 // x' = -x, but the derivative is written with the wrong size.

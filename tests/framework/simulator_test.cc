@@ -16,40 +16,15 @@ namespace poincare {
 namespace {
 
 using poincare::testing::ThrowsWithMessage;
+using test::Ball;
+using test::TightOptions;
 constexpr double kGravity = 9.81;  // [m/s^2]
 
-// A ball over a floor at height 0: x'' = -g; guard "floor" (x falling through 0) resets
-// v <- -e v. State (x, v) [m, m/s].
-class BouncingBall final : public LeafSystem {
- public:
-  BouncingBall(double restitution, double height) {
-    DeclareContinuousState(Eigen::Vector2d(height, 0.0), {"x", "v"});
-    DeclareGuard(
-        "floor", CrossingDirection::kFalling,
-        [](const LeafContext& c) { return c.get_continuous_state()[0]; },
-        [restitution](LeafContext* c) {
-          Eigen::VectorXd& x = c->GetMutableContinuousState();
-          x[1] = -restitution * x[1];
-        });
-  }
 
- private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
-    (*xdot)[0] = c.get_continuous_state()[1];
-    (*xdot)[1] = -kGravity;
-  }
-};
-
-SimulatorOptions TightOptions() {
-  SimulatorOptions options;
-  options.integrator.relative_tolerance = 1e-12;
-  options.integrator.absolute_tolerance = 1e-12;
-  return options;
-}
 
 TEST(SimulatorEventTest, ElasticBallImpactTimesAndApexesMatchClosedForm) {
   const double h0 = 1.0;  // [m]
-  BouncingBall ball(1.0, h0);
+  Ball ball(1.0, h0);
   Simulator simulator(ball, TightOptions());
   std::vector<double> apex_heights;
   simulator.AddWitness("apex", CrossingDirection::kFalling,
@@ -70,7 +45,7 @@ TEST(SimulatorEventTest, ElasticBallImpactTimesAndApexesMatchClosedForm) {
 }
 
 TEST(SimulatorEventTest, ResetSeesStateOnFarSideOfGuard) {
-  BouncingBall ball(1.0, 1.0);
+  Ball ball(1.0, 1.0);
   Simulator simulator(ball, TightOptions());
   simulator.AdvanceTo(1.0);
   const auto& event = simulator.get_event_log()[0];
@@ -82,7 +57,7 @@ TEST(SimulatorEventTest, ResetSeesStateOnFarSideOfGuard) {
 
 TEST(SimulatorEventTest, InelasticBallStopsAsZenoBeforeAccumulationWithLogIntact) {
   const double e = 0.5, h0 = 1.0;
-  BouncingBall ball(e, h0);
+  Ball ball(e, h0);
   Simulator simulator(ball, TightOptions());
   simulator.EnableStateLogging();
   const auto status = simulator.AdvanceTo(10.0);
@@ -205,7 +180,7 @@ TEST(SimulatorEventTest, CrossingTimeIsolatedToTheTolerance) {
 }
 
 TEST(SimulatorStopTest, StopsAtTheKthCrossingOfANamedGuard) {
-  BouncingBall ball(1.0, 1.0);
+  Ball ball(1.0, 1.0);
   ball.set_name("ball");
   Simulator simulator(ball, TightOptions());
   simulator.StopAtGuard("floor", 3);
@@ -217,7 +192,7 @@ TEST(SimulatorStopTest, StopsAtTheKthCrossingOfANamedGuard) {
 }
 
 TEST(SimulatorStopTest, StopWithoutResetLeavesStateAtTheCrossing) {
-  BouncingBall ball(1.0, 1.0);
+  Ball ball(1.0, 1.0);
   Simulator simulator(ball, TightOptions());
   simulator.StopAtGuard("floor", 1, /*apply_reset=*/false);
   simulator.AdvanceTo(100.0);
@@ -225,7 +200,7 @@ TEST(SimulatorStopTest, StopWithoutResetLeavesStateAtTheCrossing) {
 }
 
 TEST(SimulatorStopTest, UnknownGuardNameListsTheGuards) {
-  BouncingBall ball(1.0, 1.0);
+  Ball ball(1.0, 1.0);
   ball.set_name("ball");
   Simulator simulator(ball);
   EXPECT_THAT([&] { simulator.StopAtGuard("ceiling"); },
@@ -233,7 +208,7 @@ TEST(SimulatorStopTest, UnknownGuardNameListsTheGuards) {
 }
 
 TEST(SimulatorStopTest, PredicateStopsTheRun) {
-  BouncingBall ball(1.0, 1.0);
+  Ball ball(1.0, 1.0);
   Simulator simulator(ball, TightOptions());
   simulator.set_stop_predicate([](const Context& c) { return c.CopyContinuousStateVector()[0] < 0.5; });
   const auto status = simulator.AdvanceTo(10.0);
@@ -291,13 +266,13 @@ TEST(SimulatorFailureTest, NonFiniteDerivativeStopsWithStatusNamingTheElement) {
 }
 
 TEST(SimulatorFailureTest, NonFiniteInitialStateIsReported) {
-  BouncingBall ball(1.0, std::nan(""));
+  Ball ball(1.0, std::nan(""));
   Simulator simulator(ball);
   EXPECT_EQ(simulator.AdvanceTo(1.0).reason(), SimulatorStatus::Reason::kNonFiniteState);
 }
 
 TEST(SimulatorFailureTest, InvalidOptionsNameTheField) {
-  BouncingBall ball(1.0, 1.0);
+  Ball ball(1.0, 1.0);
   SimulatorOptions options;
   options.event_time_tolerance_sec = 0.0;
   EXPECT_THAT([&] { Simulator simulator(ball, options); },
@@ -383,7 +358,7 @@ namespace {
 
 TEST(SimulatorLogTest, PeriodicLoggingDoesNotMoveEvents) {
   // With sampling through the dense output, events still happen at their crossings.
-  BouncingBall ball(1.0, 1.0);
+  Ball ball(1.0, 1.0);
   SimulatorOptions options = TightOptions();
   options.log_period_sec = 0.01;
   Simulator simulator(ball, options);
@@ -401,7 +376,7 @@ TEST(SimulatorLogTest, PeriodicLoggingKeepsTheEventStatesAtTheCrossing) {
   // Each impact of the elastic ball from 1 m is at x = 0 with v = -sqrt(2 g) before and
   // +sqrt(2 g) after (energy), whatever the log period.
   for (double period : {0.0, 0.01, 0.3}) {
-    BouncingBall ball(1.0, 1.0);
+    Ball ball(1.0, 1.0);
     SimulatorOptions options = TightOptions();
     options.log_period_sec = period;
     Simulator simulator(ball, options);
@@ -422,7 +397,7 @@ TEST(SimulatorLogTest, StopPredicateOnTheEventLogStopsWithTheCrossingState) {
   // The pattern "stop at the first event": the context after AdvanceTo() is the state just
   // after the reset at the crossing, for any log period.
   for (double period : {0.0, 0.01}) {
-    BouncingBall ball(1.0, 1.0);
+    Ball ball(1.0, 1.0);
     SimulatorOptions options = TightOptions();
     options.log_period_sec = period;
     Simulator simulator(ball, options);

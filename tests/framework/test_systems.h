@@ -7,6 +7,7 @@
 
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/leaf_system.h"
+#include "poincare/framework/simulator.h"
 
 namespace poincare::test {
 
@@ -73,5 +74,36 @@ class TestIntSink final : public LeafSystem {
  public:
   TestIntSink() { DeclareAbstractInputPort<int>("count", 0); }
 };
+
+// A ball over a floor at height 0: x'' = -9.81 m/s^2; guard "floor" on x in `direction`
+// with the reset v <- -e v. State (x, v) [m, m/s].
+class Ball final : public LeafSystem {
+ public:
+  Ball(double restitution, double height,
+       CrossingDirection direction = CrossingDirection::kFalling,
+       double initial_velocity = 0.0) {
+    DeclareContinuousState(Eigen::Vector2d(height, initial_velocity), {"x", "v"});
+    DeclareGuard(
+        "floor", direction, [](const LeafContext& c) { return c.get_continuous_state()[0]; },
+        [restitution](LeafContext* c) {
+          Eigen::VectorXd& x = c->GetMutableContinuousState();
+          x[1] = -restitution * x[1];
+        });
+  }
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+    (*xdot)[0] = c.get_continuous_state()[1];
+    (*xdot)[1] = -9.81;
+  }
+};
+
+// Integration tolerances of 1e-12 (the seeds' setting), default event tolerance 1e-12 s.
+inline SimulatorOptions TightOptions() {
+  SimulatorOptions options;
+  options.integrator.relative_tolerance = 1e-12;
+  options.integrator.absolute_tolerance = 1e-12;
+  return options;
+}
 
 }  // namespace poincare::test

@@ -277,7 +277,8 @@ bool Simulator::IsFarSide(int k, double g) const {
   return false;
 }
 
-std::optional<SimulatorStatus> Simulator::CheckGuardValues(const Eigen::VectorXd& values) {
+std::optional<SimulatorStatus> Simulator::CheckGuardValues(const Eigen::VectorXd& values,
+                                                           double last_finite_sec) {
   for (int k = 0; k < values.size(); ++k) {
     if (std::isfinite(values[k])) continue;
     const GuardSlot& slot = slots_[k];
@@ -285,8 +286,14 @@ std::optional<SimulatorStatus> Simulator::CheckGuardValues(const Eigen::VectorXd
     return SimulatorStatus(
         SimulatorStatus::Reason::kNonFiniteState, t,
         internal::StrCat("Simulator::AdvanceTo(): ", DescribeSlot(k), " is ", values[k],
-                         " at t = ", FormatNumber(t),
-                         " s; a guard must be finite wherever the run goes, or its "
+                         " at t = ", FormatNumber(t), " s",
+                         std::isnan(last_finite_sec)
+                             ? std::string()
+                             : internal::StrCat(" (the previous sample, where every guard was "
+                                                "finite, is at t = ",
+                                                FormatNumber(last_finite_sec),
+                                                " s; crossings between them are not searched)"),
+                         "; a guard must be finite wherever the run goes, or its "
                          "crossings cannot be found. The logs up to that time are kept."),
         slot.guard != nullptr ? slot.guard->get_name() : slot.name,
         slot.guard != nullptr ? slot.guard->get_system().GetPathName() : "");
@@ -922,7 +929,9 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
       } else {
         SetContextToDense(s);
       }
-      if (!EvaluateAllSlots(&g_work_)) return Finish(*CheckGuardValues(g_work_));
+      if (!EvaluateAllSlots(&g_work_))
+        return Finish(*CheckGuardValues(
+            g_work_, m == 1 ? t0 : t0 + (t1 - t0) * (m - 1) / intervals));
       for (int k = 0; k < num_slots && !triggered; ++k)
         triggered = slots_[k].arming == Arming::kArmed && IsTriggered(k, g_a[k], g_work_[k]);
       if (triggered) {

@@ -226,7 +226,11 @@ class Simulator {
   bool IsFarSide(int k, double g) const;
   bool PredicateHolds();
   std::string DescribeSlot(int k) const;
-  std::optional<SimulatorStatus> CheckGuardValues(const Eigen::VectorXd& values);
+  // A failure status if a guard value is not finite; `last_finite_sec`: the previous
+  // sample's time, if known.
+  std::optional<SimulatorStatus> CheckGuardValues(
+      const Eigen::VectorXd& values,
+      double last_finite_sec = std::numeric_limits<double>::quiet_NaN());
   void RearmAfterEvent(const std::vector<Crossing>& group, const Eigen::VectorXd& g_before,
                        double t_event);
   void UpdateArming(int k, double t, double g);

@@ -363,6 +363,9 @@ TEST(GuardEventTest, ANonFiniteGuardValueIsAFailureNamingTheGuardAndTime) {
   EXPECT_EQ(status.guard_name(), "floor");
   EXPECT_NE(status.FormatMessage().find("guard 'floor'"), std::string::npos);
   EXPECT_NE(status.FormatMessage().find("nan"), std::string::npos) << status.FormatMessage();
+  EXPECT_NE(status.FormatMessage().find("the previous sample, where every guard was finite"),
+            std::string::npos)
+      << status.FormatMessage();
   // x = 0.5 at t = sqrt(1 / g) = 0.3193 s; the step that first samples there is after it.
   EXPECT_GT(status.time_sec(), std::sqrt(1.0 / kGravity));
   EXPECT_LT(status.time_sec(), 0.5);

@@ -12,6 +12,18 @@ foreach(src IN LISTS _examples)
     set_tests_properties(example_${name} PROPERTIES LABELS examples)
   endif()
 endforeach()
+# A plot's data that cannot be written (here: a file-size limit, as a full disk would) stops
+# the example with the reason; gnuplot never draws a truncated file.
+if(POINCARE_BUILD_TESTS)
+  foreach(name IN ITEMS coupled_hoppers juggler single_hopper)
+    add_test(NAME example_${name}_plot_data_that_cannot_be_written_fails
+             COMMAND bash -c [=[trap '' XFSZ; ulimit -f 4; out=$("$0" --plot "$1" 2>&1); rc=$?
+                               echo "$out"; [ "$rc" -ne 0 ] && grep -q -- "--plot .*: the plot.s data: writing .* failed: File too large.*; no plot written\.$" <<<"$out"]=]
+                     $<TARGET_FILE:${name}> ${CMAKE_CURRENT_BINARY_DIR}/${name}_limited.png)
+    set_tests_properties(example_${name}_plot_data_that_cannot_be_written_fails
+                         PROPERTIES LABELS examples)
+  endforeach()
+endif()
 # Subfolders with their own CMakeLists.txt: the command-line tool (cli/), the testing
 # toolkit's worked example (testing/), and others.
 file(GLOB _subdirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")

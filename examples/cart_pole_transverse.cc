@@ -205,13 +205,5 @@ int DoMain(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   namespace ex = poincare::examples;
-  try {
-    return ex::CheckStandardOutput("cart_pole_transverse", ex::DoMain(argc, argv));
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "cart_pole_transverse: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "cart_pole_transverse: %s\n", e.what());
-    return 1;
-  }
+  return ex::RunExampleMain("cart_pole_transverse", ex::DoMain, argc, argv);
 }

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <random>
 
@@ -99,27 +98,28 @@ int DoMain(int argc, char** argv) {
   }
   if (flags.Has("plot")) {
     const TemporaryFile heights(TemporaryFolder(), ".dat"), phases(TemporaryFolder(), ".dat");
-    {
-      std::ofstream o(heights.path());
-      const SignalLog& log = simulator.get_state_log();
-      for (int i = 0; i < log.num_samples(); ++i)
-        o << log.times()[i] << ' ' << log.sample(i)[0] << ' ' << log.sample(i)[2] << '\n';
-      std::ofstream p(phases.path());
-      for (int n = 0; n < hops; ++n)
-        p << n << ' ' << result[n].phase_difference << ' ' << std::abs(result[n].phase_difference - 0.5)
-          << '\n';
-    }
-    RunGnuplot(flags.GetString("plot"),
-               "set multiplot layout 2,1\nset title 'two hoppers, omega = 6, beta = 0.1, "
-                   "k_b = " + std::to_string(params.k_b) + ", k_s = " + std::to_string(params.k_s) +
-                   "'\nset xlabel 't [s]'\nset ylabel 'x [m]'\nplot " + GnuplotQuote(heights.path()) +
-                   " u 1:2 w l t 'hopper 1', '' u 1:3 w l t 'hopper 2'\n"
-                   "set title 'phase difference at hopper 1 bottoms'\nset xlabel 'hop'\n"
-                   "set ylabel 'phi_2'\nset y2label '|phi_2 - 1/2|'\nset logscale y2\n"
-                   "set ytics nomirror\nset y2tics\nplot " + GnuplotQuote(phases.path()) +
-                   " u 1:2 w lp t 'phi_2', '' u 1:3 axes x1y2 w l t '|phi_2 - 1/2|'\n"
-                   "unset multiplot\n",
-               1200, 800);
+    const std::string png = flags.GetString("plot");
+    const SignalLog& log = simulator.get_state_log();
+    const bool written =
+        WritePlotData(png, heights.path(),
+                      [&](std::ostream& o) { WriteLogColumns(o, log, {0, 2}); }) &&
+        WritePlotData(png, phases.path(), [&](std::ostream& p) {
+          for (int n = 0; n < hops; ++n)
+            p << n << ' ' << result[n].phase_difference << ' '
+              << std::abs(result[n].phase_difference - 0.5) << '\n';
+        });
+    if (written)
+      RunGnuplot(png,
+                 "set multiplot layout 2,1\nset title 'two hoppers, omega = 6, beta = 0.1, "
+                     "k_b = " + std::to_string(params.k_b) + ", k_s = " + std::to_string(params.k_s) +
+                     "'\nset xlabel 't [s]'\nset ylabel 'x [m]'\nplot " + GnuplotQuote(heights.path()) +
+                     " u 1:2 w l t 'hopper 1', '' u 1:3 w l t 'hopper 2'\n"
+                     "set title 'phase difference at hopper 1 bottoms'\nset xlabel 'hop'\n"
+                     "set ylabel 'phi_2'\nset y2label '|phi_2 - 1/2|'\nset logscale y2\n"
+                     "set ytics nomirror\nset y2tics\nplot " + GnuplotQuote(phases.path()) +
+                     " u 1:2 w lp t 'phi_2', '' u 1:3 axes x1y2 w l t '|phi_2 - 1/2|'\n"
+                     "unset multiplot\n",
+                 1200, 800);
   }
   if (flags.Has("json")) {
     JsonValue report = JsonValue::Object();
@@ -151,13 +151,5 @@ int DoMain(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   namespace ex = poincare::examples;
-  try {
-    return ex::CheckStandardOutput("coupled_hoppers", ex::DoMain(argc, argv));
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "coupled_hoppers: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "coupled_hoppers: %s\n", e.what());
-    return 1;
-  }
+  return ex::RunExampleMain("coupled_hoppers", ex::DoMain, argc, argv);
 }

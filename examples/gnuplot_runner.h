@@ -9,7 +9,8 @@
 //    twice); text with a line break or another control character is refused (it would end
 //    the script's line);
 //  - the plot is drawn into a temporary file beside the output (mkstemps) and renamed to
-//    the output only when gnuplot succeeded, so a failed plot leaves no partial file;
+//    the output only when gnuplot succeeded and the file is complete (gnuplot does not
+//    report failed writes), so a failed plot leaves no partial file;
 //  - the terminal is chosen from the output's extension (.png, .svg, .pdf) or refused.
 
 #include <fcntl.h>
@@ -154,6 +155,36 @@ inline std::string RunGnuplotScript(const std::string& script) {
   return "gnuplot failed" + (last.empty() ? std::string() : ": " + last);
 }
 
+/// An empty string if the file at `path` ends as a complete file of its format (.png: the
+/// IEND chunk; .svg: the closing </svg>; .pdf: %%EOF), else why not. gnuplot's cairo
+/// terminals exit with success even when their writes failed (a full disk, a file-size
+/// limit), so the file itself is checked.
+inline std::string CheckPlotFileIsComplete(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return "gnuplot wrote nothing";
+  const std::streamoff size = in.tellg();
+  const std::streamoff tail_size = std::min<std::streamoff>(size, 1024);
+  std::string tail(static_cast<size_t>(tail_size), '\0');
+  in.seekg(size - tail_size);
+  in.read(tail.data(), tail_size);
+  if (!in || size == 0) return "gnuplot wrote nothing";
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  bool complete = true;
+  if (ext == ".png") {
+    static const char kEnd[] = "IEND\xae\x42\x60\x82";
+    complete = tail.size() >= 8 && tail.compare(tail.size() - 8, 8, kEnd, 8) == 0;
+  } else if (ext == ".svg") {
+    complete = tail.find("</svg>") != std::string::npos;
+  } else if (ext == ".pdf") {
+    complete = tail.find("%%EOF") != std::string::npos;
+  }
+  if (complete) return "";
+  return "gnuplot's output is incomplete (" + std::to_string(size) +
+         " bytes; a full disk or a file-size limit?)";
+}
+
 /// Draws `commands` (a gnuplot script without `set terminal` and `set output`) into
 /// `output`, whose extension chooses the terminal. The plot is made in a temporary file
 /// beside `output` and renamed to it on success. Returns an empty string on success, else
@@ -171,9 +202,8 @@ inline std::string PlotWithGnuplot(const std::string& output, const std::string&
                                              GnuplotQuote(drawing.path()) + "\n" + commands +
                                              "\nunset output\n");
     if (!why.empty()) return why;
-    struct stat info {};
-    if (::stat(drawing.path().c_str(), &info) != 0 || info.st_size == 0)
-      return "gnuplot wrote nothing";
+    const std::string incomplete = CheckPlotFileIsComplete(drawing.path());
+    if (!incomplete.empty()) return incomplete;
     if (std::rename(drawing.path().c_str(), output.c_str()) != 0)
       return std::string("cannot rename the plot to it: ") + std::strerror(errno);
     drawing.Release();

@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <fstream>
+#include <functional>
+#include <initializer_list>
 #include <iostream>
 #include <map>
 #include <stdexcept>
@@ -11,6 +13,8 @@
 #include <vector>
 
 #include "gnuplot_runner.h"
+#include "poincare/framework/output_file.h"
+#include "poincare/framework/simulation_log.h"
 
 namespace poincare::examples {
 
@@ -86,24 +90,80 @@ class Flags {
   std::map<std::string, std::string> values_;
 };
 
+/// True once a requested plot could not be made. The example still prints its report
+/// (nothing computed is lost) and CheckStandardOutput() then makes the exit status 1.
+inline bool& PlotFailed() {
+  static bool failed = false;
+  return failed;
+}
+
+/// Says on stderr why the plot `output` was not written, and records it in PlotFailed().
+inline void ReportPlotFailure(const std::string& output, std::string why) {
+  if (!why.empty() && why.back() == '.') why.pop_back();
+  std::fprintf(stderr, "--plot %s: %s; no plot written.\n", output.c_str(), why.c_str());
+  PlotFailed() = true;
+}
+
+/// Writes a data file of the plot `output` at `path` (through an OutputFile, so a failed
+/// write is seen) with `write`. Returns false, after ReportPlotFailure(), if it failed.
+inline bool WritePlotData(const std::string& output, const std::string& path,
+                          const std::function<void(std::ostream&)>& write) {
+  try {
+    OutputFile file(path, "the plot's data");
+    write(file.stream());
+    file.Commit();
+    return true;
+  } catch (const std::exception& e) {
+    ReportPlotFailure(output, e.what());
+    return false;
+  }
+}
+
 /// Draws `commands` (a gnuplot script without `set terminal` and `set output`; every file
 /// name in it quoted with GnuplotQuote()) into `output`, whose extension chooses the format
-/// (gnuplot_runner.h). Returns false, saying why on stderr, if it could not.
+/// (gnuplot_runner.h). Returns false, after ReportPlotFailure(), if it could not.
 inline bool RunGnuplot(const std::string& output, const std::string& commands, int width,
                        int height) {
   const std::string why = PlotWithGnuplot(output, commands, width, height);
-  if (!why.empty()) std::fprintf(stderr, "--plot %s: %s; no plot written.\n", output.c_str(), why.c_str());
+  if (!why.empty()) ReportPlotFailure(output, why);
   return why.empty();
 }
 
+/// Writes, per sample of `log`, its time and the elements `columns` of the sample, one line
+/// each: a plot's data.
+inline void WriteLogColumns(std::ostream& out, const SignalLog& log, std::initializer_list<int> columns) {
+  for (int i = 0; i < log.num_samples(); ++i) {
+    out << log.times()[i];
+    for (int c : columns) out << ' ' << log.sample(i)[c];
+    out << '\n';
+  }
+}
+
 /// `status`, or 1 if the standard output failed (a full disk, a closed pipe), which it says
-/// on stderr as "program: ...". Flushes std::cout first; for the end of main().
+/// on stderr as "program: ...", or if a requested plot could not be made (PlotFailed()).
+/// Flushes std::cout first; for the end of main().
 inline int CheckStandardOutput(const char* program, int status) {
   std::cout.flush();
-  if (std::cout) return status;
+  if (std::cout) return status == 0 && PlotFailed() ? 1 : status;
   std::fprintf(stderr, "%s: writing the standard output failed; the report is incomplete.\n",
                program);
   return status == 0 ? 1 : status;
+}
+
+/// The whole of an example's main(): `do_main`, then CheckStandardOutput(). A usage error
+/// (std::invalid_argument) exits with status 2 and any other exception with 1, each said
+/// on stderr as "program: ...".
+inline int RunExampleMain(const char* program, int (*do_main)(int, char**), int argc,
+                          char** argv) {
+  try {
+    return CheckStandardOutput(program, do_main(argc, argv));
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return 1;
+  }
 }
 
 }  // namespace poincare::examples

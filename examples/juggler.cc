@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "hybrid_example_flags.h"
@@ -79,22 +78,23 @@ int DoMain(int argc, char** argv) {
   }
   if (flags.Has("plot")) {
     const TemporaryFile heights(TemporaryFolder(), ".dat"), phases(TemporaryFolder(), ".dat");
-    {
-      std::ofstream o(heights.path());
-      const SignalLog& log = simulator.get_state_log();
-      for (int i = 0; i < log.num_samples(); ++i)
-        o << log.times()[i] << ' ' << log.sample(i)[0] << ' ' << log.sample(i)[2] << '\n';
-      std::ofstream p(phases.path());
-      for (int n = 0; n < num_hits; ++n) p << n << ' ' << hits[n].phase_difference << '\n';
-    }
-    RunGnuplot(flags.GetString("plot"),
-               "set multiplot layout 2,1\nset title 'two balls, one paddle (section 2.2)'\n"
-                   "set xlabel 't [s]'\nset ylabel 'b [m]'\nplot " + GnuplotQuote(heights.path()) +
-                   " u 1:2 w l t 'ball 1', '' u 1:3 w l t 'ball 2'\nset title 'phase of ball 2 "
-                   "at the hits of ball 1 (x of map 10)'\nset xlabel 'hit'\nset ylabel 'phi_2'\n"
-                   "set yrange [0:1]\nplot " + GnuplotQuote(phases.path()) +
-                   " w lp notitle\nunset multiplot\n",
-               1200, 800);
+    const std::string png = flags.GetString("plot");
+    const SignalLog& log = simulator.get_state_log();
+    const bool written =
+        WritePlotData(png, heights.path(),
+                      [&](std::ostream& o) { WriteLogColumns(o, log, {0, 2}); }) &&
+        WritePlotData(png, phases.path(), [&](std::ostream& p) {
+          for (int n = 0; n < num_hits; ++n) p << n << ' ' << hits[n].phase_difference << '\n';
+        });
+    if (written)
+      RunGnuplot(png,
+                 "set multiplot layout 2,1\nset title 'two balls, one paddle (section 2.2)'\n"
+                     "set xlabel 't [s]'\nset ylabel 'b [m]'\nplot " + GnuplotQuote(heights.path()) +
+                     " u 1:2 w l t 'ball 1', '' u 1:3 w l t 'ball 2'\nset title 'phase of ball 2 "
+                     "at the hits of ball 1 (x of map 10)'\nset xlabel 'hit'\nset ylabel 'phi_2'\n"
+                     "set yrange [0:1]\nplot " + GnuplotQuote(phases.path()) +
+                     " w lp notitle\nunset multiplot\n",
+                 1200, 800);
   }
   const auto& last = hits.back();
   if (flags.Has("json")) {
@@ -120,13 +120,5 @@ int DoMain(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   namespace ex = poincare::examples;
-  try {
-    return ex::CheckStandardOutput("juggler", ex::DoMain(argc, argv));
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "juggler: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "juggler: %s\n", e.what());
-    return 1;
-  }
+  return ex::RunExampleMain("juggler", ex::DoMain, argc, argv);
 }

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -21,6 +20,7 @@
 #include "poincare/analysis/limit_cycle_finder.h"
 #include "poincare/analysis/semiquad_transverse.h"
 #include "poincare/framework/json_writer.h"
+#include "poincare/framework/output_file.h"
 #include "poincare/framework/simulator.h"
 
 namespace poincare::examples {
@@ -57,15 +57,16 @@ void WriteTransverseHistory(const SemiQuadTransverseStudy& study, SemiQuadTransv
   loop.plant->SetState(loop.context.get(), 3, mid.q, 0.5 * mid.v);
   Simulator simulator(*loop.diagram, std::move(loop.context),
                       {.integrator = {.relative_tolerance = 1e-10, .absolute_tolerance = 1e-10}});
-  std::ofstream out(path);
+  OutputFile out(path, "semiquad_transverse --plot");
   const double dt = 0.01;  // [s]
   for (double t = 0.0; t <= 3.0 * lin.period_sec(); t += dt) {
     if (t > 0.0 && !simulator.AdvanceTo(t).succeeded()) break;
     const Context& c = loop.diagram->GetSubsystemContext(*loop.controller, simulator.get_context());
     const Eigen::VectorXd& x = loop.controller->transverse_coordinates_output_port().Eval(c);
-    out << t << ' ' << std::abs(x[0]) << ' ' << x.segment(1, 4).cwiseAbs().maxCoeff() << ' '
-        << x.tail(4).cwiseAbs().maxCoeff() << '\n';
+    out.stream() << t << ' ' << std::abs(x[0]) << ' ' << x.segment(1, 4).cwiseAbs().maxCoeff()
+                 << ' ' << x.tail(4).cwiseAbs().maxCoeff() << '\n';
   }
+  out.Commit();
 }
 
 int DoMain(int argc, char** argv) {
@@ -114,15 +115,16 @@ int DoMain(int argc, char** argv) {
   if (flags.Has("plot")) {
     const std::string prefix = flags.GetString("plot");
     {
-      std::ofstream out(prefix + "_gains.dat");
+      OutputFile out(prefix + "_gains.dat", "semiquad_transverse --plot");
       const TransverseGainFunction K = study->MakeGain(SemiQuadTransverseControl::kTransverseLqr);
       for (int k = 0; k <= 1000; ++k) {
         const double t = lin.period_sec() * k / 1000.0;
         const auto [phase, tau] = lin.LocateTime(t);
         const Eigen::MatrixXd g = K(phase, tau);
-        out << t << ' ' << g.col(0).norm() << ' ' << g.middleCols(1, 4).norm() << ' '
-            << g.rightCols(4).norm() << '\n';
+        out.stream() << t << ' ' << g.col(0).norm() << ' ' << g.middleCols(1, 4).norm() << ' '
+                     << g.rightCols(4).norm() << '\n';
       }
+      out.Commit();
     }
     WriteTransverseHistory(*study, SemiQuadTransverseControl::kTransverseLqr, prefix + "_lqr.dat");
     WriteTransverseHistory(*study, SemiQuadTransverseControl::kPdOnY, prefix + "_pd.dat");
@@ -216,5 +218,5 @@ int DoMain(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   namespace ex = poincare::examples;
-  return ex::CheckStandardOutput("semiquad_transverse", ex::DoMain(argc, argv));
+  return ex::RunExampleMain("semiquad_transverse", ex::DoMain, argc, argv);
 }

@@ -110,10 +110,5 @@ int DoMain(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   namespace ex = poincare::examples;
-  try {
-    return ex::CheckStandardOutput("semiquad_walker", ex::DoMain(argc, argv));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "semiquad_walker: %s\n", e.what());
-    return 2;
-  }
+  return ex::RunExampleMain("semiquad_walker", ex::DoMain, argc, argv);
 }

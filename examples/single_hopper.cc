@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <optional>
 
@@ -83,28 +82,30 @@ int DoMain(int argc, char** argv) {
   if (flags.Has("plot")) {
     const std::string png = flags.GetString("plot");
     const TemporaryFile orbit(TemporaryFolder(), ".dat"), cobweb(TemporaryFolder(), ".dat");
-    {
-      std::ofstream o(orbit.path());
-      const SignalLog& log = simulator.get_state_log();
-      for (int i = 0; i < log.num_samples(); ++i)
-        o << log.sample(i)[0] << ' ' << log.sample(i)[1] << '\n';
-      std::ofstream c(cobweb.path());
-      for (int n = 0; n < hops; ++n)
-        c << bottoms[n] << ' ' << bottoms[n] << '\n'
-          << bottoms[n] << ' ' << bottoms[n + 1] << '\n';
-    }
+    const SignalLog& log = simulator.get_state_log();
+    const bool written =
+        WritePlotData(png, orbit.path(), [&](std::ostream& o) {
+          for (int i = 0; i < log.num_samples(); ++i)
+            o << log.sample(i)[0] << ' ' << log.sample(i)[1] << '\n';
+        }) &&
+        WritePlotData(png, cobweb.path(), [&](std::ostream& c) {
+          for (int n = 0; n < hops; ++n)
+            c << bottoms[n] << ' ' << bottoms[n] << '\n'
+              << bottoms[n] << ' ' << bottoms[n + 1] << '\n';
+        });
     const double lo = std::min(x0, k_b) * 1.2;
-    RunGnuplot(png,
-        "set multiplot layout 1,2\n"
-        "set title 'orbit (omega = 6, beta = 0.1, k_b = " + std::to_string(k_b) + ")'\n"
-        "set xlabel 'x [m]'\nset ylabel \"x' [m/s]\"\nplot " + GnuplotQuote(orbit.path()) +
-            " w l notitle\n"
-        "set title 'return map f(x_b) = (1 - k_b) x_b / (1 - x_b), eq. (13)'\n"
-        "set xlabel 'x_b [m]'\nset ylabel 'f(x_b) [m]'\nset xrange [" + std::to_string(lo) +
-            ":0]\nset yrange [" + std::to_string(lo) + ":0]\nk=" + std::to_string(k_b) +
-            "\nplot (1-k)*x/(1-x) t 'f', x t 'identity' dt 2, " + GnuplotQuote(cobweb.path()) +
-            " w l t 'iterates'\nunset multiplot\n",
-        1200, 500);
+    if (written)
+      RunGnuplot(png,
+          "set multiplot layout 1,2\n"
+          "set title 'orbit (omega = 6, beta = 0.1, k_b = " + std::to_string(k_b) + ")'\n"
+          "set xlabel 'x [m]'\nset ylabel \"x' [m/s]\"\nplot " + GnuplotQuote(orbit.path()) +
+              " w l notitle\n"
+          "set title 'return map f(x_b) = (1 - k_b) x_b / (1 - x_b), eq. (13)'\n"
+          "set xlabel 'x_b [m]'\nset ylabel 'f(x_b) [m]'\nset xrange [" + std::to_string(lo) +
+              ":0]\nset yrange [" + std::to_string(lo) + ":0]\nk=" + std::to_string(k_b) +
+              "\nplot (1-k)*x/(1-x) t 'f', x t 'identity' dt 2, " + GnuplotQuote(cobweb.path()) +
+              " w l t 'iterates'\nunset multiplot\n",
+          1200, 500);
   }
   if (flags.Has("json")) {
     JsonValue report = JsonValue::Object();
@@ -131,13 +132,5 @@ int DoMain(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   namespace ex = poincare::examples;
-  try {
-    return ex::CheckStandardOutput("single_hopper", ex::DoMain(argc, argv));
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "single_hopper: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "single_hopper: %s\n", e.what());
-    return 1;
-  }
+  return ex::RunExampleMain("single_hopper", ex::DoMain, argc, argv);
 }

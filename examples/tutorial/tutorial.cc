@@ -8,7 +8,6 @@
 //     --graph FILE  writes the diagram in Graphviz's dot language
 #include <cstdio>
 #include <exception>
-#include <fstream>
 #include <iostream>
 #include <numbers>
 #include <stdexcept>
@@ -20,6 +19,7 @@
 #include "poincare/analysis/system_paths.h"
 #include "poincare/framework/graphviz.h"
 #include "poincare/framework/leaf_context.h"
+#include "poincare/framework/output_file.h"
 #include "poincare/framework/simulator.h"
 
 namespace kicked_oscillator {
@@ -123,9 +123,7 @@ int DoMain(int argc, char** argv) {
   }
   const std::unique_ptr<poincare::Diagram> clock = MakeClock();
   if (!graph_path.empty()) {
-    std::ofstream graph(graph_path);
-    if (!(graph << poincare::GetGraphvizString(*clock)))
-      throw std::runtime_error("cannot write '" + graph_path + "'");
+    poincare::WriteTextFile(graph_path, poincare::GetGraphvizString(*clock), "tutorial --graph");
   }
   std::cout << "--- simulate and log\n";
   SimulateAndLog(*clock, csv_path);

@@ -25,6 +25,7 @@
 
 #ifdef POINCARE_HAVE_CLI
 #include "cli.h"
+#include "common/file_size_limit.h"
 #include "cli_runner.h"
 #include "van_der_pol.h"
 #endif
@@ -229,6 +230,20 @@ TEST_F(CliOutputsTest, ThePlotFormatComesFromTheExtension) {
   EXPECT_EQ(jpg.status, 2);
   EXPECT_EQ(jpg.err, "poincare: --plot " + Path("v.jpg") +
                          ": the format is chosen from the extension: .png, .svg or .pdf\n");
+}
+
+TEST_F(CliOutputsTest, APlotThatGnuplotCouldNotFinishIsAFailureAndLeavesNoFile) {
+  // A file-size limit (inherited by gnuplot) makes its writes past 8 kB fail, as a full disk
+  // would; gnuplot still exits with success, with a truncated PNG (a sweep's plot: ~25 kB).
+  CliRun r{};
+  {
+    const test::ScopedFileSizeLimit limit(8 * 1024);
+    ASSERT_TRUE(limit.ok());
+    r = Cli({"sweep", "juggler-map", "--param", "kappa2=0.04:0.06:3", "--plot", Path("s.png")});
+  }
+  EXPECT_EQ(r.status, 1);
+  EXPECT_THAT(r.err, HasSubstr("--plot " + Path("s.png") + ": gnuplot's output is incomplete ("));
+  EXPECT_TRUE(Names().empty());  // neither the truncated plot nor its temporary file
 }
 
 TEST_F(CliOutputsTest, CsvAndPlotOfTheSameFileAreRefused) {

@@ -3,11 +3,9 @@
 #include "poincare/framework/output_file.h"
 
 #include <fcntl.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -16,6 +14,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "common/file_size_limit.h"
 #include "poincare/framework/simulation_log.h"
 
 namespace poincare {
@@ -100,20 +99,16 @@ TEST_F(OutputFileTest, AFailedWriteOfARegularFileLeavesNoPartialFile) {
   const fs::path path = dir_ / "big.csv";
   { std::ofstream(path) << "previous run"; }
   const SignalLog log = MakeLog(100000);
-  rlimit old{};
-  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
-  auto* old_handler = std::signal(SIGXFSZ, SIG_IGN);
-  rlimit small = old;
-  small.rlim_cur = 64 * 1024;
-  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
   std::string message;
-  try {
-    log.WriteCsv(path.string());
-  } catch (const std::exception& e) {
-    message = e.what();
+  {
+    const test::ScopedFileSizeLimit limit(64 * 1024);
+    ASSERT_TRUE(limit.ok());
+    try {
+      log.WriteCsv(path.string());
+    } catch (const std::exception& e) {
+      message = e.what();
+    }
   }
-  setrlimit(RLIMIT_FSIZE, &old);
-  std::signal(SIGXFSZ, old_handler);
   EXPECT_THAT(message, HasSubstr("SignalLog::WriteCsv(): writing '" + path.string() +
                                  "' failed: File too large; the file was left as it was."));
   EXPECT_EQ(Read(path), "previous run");

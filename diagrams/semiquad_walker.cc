@@ -347,12 +347,14 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
       },
       Prerequisites::Of({Source::kDiscreteState}));
 
-  // Guards, each active in one mode only.
-  auto in_mode = [this](SemiQuadWalkerMode mode, double inactive, auto g) {
-    return [this, mode, inactive, g](const LeafContext& context) {
-      if (ReadMode(context) != static_cast<int>(mode)) return inactive;
-      return g(context);
+  // Guards, each active in one mode only: the simulator evaluates none of the others.
+  auto in_mode = [this](SemiQuadWalkerMode mode) {
+    GuardOptions options;
+    options.active_when = [this, mode](const LeafContext& context) {
+      return ReadMode(context) == static_cast<int>(mode);
     };
+    options.active_when_prerequisites = Prerequisites::Of({Source::kDiscreteState});
+    return options;
   };
   auto set_mode = [](LeafContext* context, SemiQuadWalkerMode mode) {
     context->SetDiscreteState(kModeGroup,
@@ -364,10 +366,11 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
     return models::CalcSemiQuadSwingFootHeight(ToSemiQuad(c.get_continuous_state()));
   };
   DeclareGuard("phase1_to_phase2", CrossingDirection::kFalling,
-               in_mode(SemiQuadWalkerMode::kPhase1, 1.0, theta_dot),
-               [set_mode](LeafContext* c) { set_mode(c, SemiQuadWalkerMode::kPhase2); });
+               theta_dot,
+               [set_mode](LeafContext* c) { set_mode(c, SemiQuadWalkerMode::kPhase2); },
+               in_mode(SemiQuadWalkerMode::kPhase1));
   DeclareGuard("phase2_to_double_support", CrossingDirection::kFalling,
-               in_mode(SemiQuadWalkerMode::kPhase2, 1.0, foot_height),
+               foot_height,
                [set_mode](LeafContext* c) {
                  SemiQuadVector q_plus;
                  models::CalcSemiQuadRelabelling(ToSemiQuad(c->get_continuous_state()),
@@ -378,20 +381,20 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
                  c->SetDiscreteState(kDoubleSupportGroup,
                                      DoubleSupportRecord(c->get_time(), x.head(5)));
                  set_mode(c, SemiQuadWalkerMode::kDoubleSupport);
-               });
+               },
+               in_mode(SemiQuadWalkerMode::kPhase2));
   // Double support ends when its path time has passed, or (dynamic, unilateral contact)
   // when the rear foot's normal force falls through zero first: the rear foot lifts off.
   DeclareGuard("double_support_to_phase3", CrossingDirection::kFalling,
-               in_mode(SemiQuadWalkerMode::kDoubleSupport, 1.0,
-                       [this](const LeafContext& c) {
-                         const double remaining = options_.double_support_duration_sec -
-                                                  (c.get_time() -
-                                                   c.get_discrete_state(kDoubleSupportGroup)[0]);
-                         if (options_.double_support == SemiQuadDoubleSupport::kKinematic ||
-                             options_.rear_contact == SemiQuadRearContact::kBilateral)
-                           return remaining;
-                         return std::min(remaining, EvalCacheVector(c, vdot_cache_)[6]);
-                       }),
+               [this](const LeafContext& c) {
+                 const double remaining =
+                     options_.double_support_duration_sec -
+                     (c.get_time() - c.get_discrete_state(kDoubleSupportGroup)[0]);
+                 if (options_.double_support == SemiQuadDoubleSupport::kKinematic ||
+                     options_.rear_contact == SemiQuadRearContact::kBilateral)
+                   return remaining;
+                 return std::min(remaining, EvalCacheVector(c, vdot_cache_)[6]);
+               },
                [this, set_mode](LeafContext* c) {
                  if (options_.double_support == SemiQuadDoubleSupport::kKinematic) {
                    Eigen::VectorXd x = Eigen::VectorXd::Zero(10);
@@ -399,12 +402,14 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
                    c->SetContinuousState(x);
                  }
                  set_mode(c, SemiQuadWalkerMode::kPhase3);
-               });
+               },
+               in_mode(SemiQuadWalkerMode::kDoubleSupport));
   DeclareGuard("phase3_to_phase4", CrossingDirection::kRising,
-               in_mode(SemiQuadWalkerMode::kPhase3, -1.0, theta_dot),
-               [set_mode](LeafContext* c) { set_mode(c, SemiQuadWalkerMode::kPhase4); });
+               theta_dot,
+               [set_mode](LeafContext* c) { set_mode(c, SemiQuadWalkerMode::kPhase4); },
+               in_mode(SemiQuadWalkerMode::kPhase3));
   DeclareGuard("phase4_to_phase1", CrossingDirection::kFalling,
-               in_mode(SemiQuadWalkerMode::kPhase4, 1.0, foot_height),
+               foot_height,
                [this, set_mode](LeafContext* c) {
                  const Eigen::VectorXd& x = c->get_continuous_state();
                  SemiQuadVector q_plus, v_plus;
@@ -418,7 +423,8 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
                                     : Eigen::VectorXd(v_plus);
                  c->SetContinuousState(next);
                  set_mode(c, SemiQuadWalkerMode::kPhase1);
-               });
+               },
+               in_mode(SemiQuadWalkerMode::kPhase4));
 }
 
 int SemiQuadWalkerPlant::ReadMode(const LeafContext& context) const {

@@ -26,11 +26,18 @@ Guard::Guard(const LeafSystem* system, int index, std::string name,
       direction_(direction),
       function_(std::move(function)),
       reset_(std::move(reset)),
-      options_(options) {}
+      options_(std::move(options)) {}
 
 double Guard::Evaluate(const LeafContext& context) const {
   system_->ValidateContext(context, "Guard::Evaluate()");
-  return function_(context);
+  return IsActive(context) ? function_(context) : inactive_value();
+}
+
+bool Guard::activity_changes_only_at_events() const {
+  const Prerequisites& p = options_.active_when_prerequisites;
+  return !p.depends_on(Source::kTime) && !p.depends_on(Source::kContinuousState) &&
+         !p.depends_on(Source::kAllInputs) && p.input_ports().empty() &&
+         p.cache_entries().empty();
 }
 
 void Guard::ApplyReset(LeafContext* context) const {

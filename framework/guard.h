@@ -30,10 +30,20 @@
 ///  - Sampling: at the integrator's steps and interior points, or every
 ///    GuardOptions::max_sampling_interval_sec; a crossing and re-crossing between two
 ///    samples is not seen.
+///  - Activity (GuardOptions::active_when): a guard can fire only where its condition holds.
+///    The simulator does not evaluate an inactive guard; it reads as a constant on its
+///    pre-crossing side (+1 for kFalling and kBoth, -1 for kRising), and a crossing counts
+///    only between two samples at which the guard is active, so becoming active or inactive
+///    is never a crossing. A guard that becomes active on its far side waits until it has
+///    first come back to its pre-crossing side, as at the start of a run. Re-arming: a
+///    guard held or in its band (above) when it becomes inactive reads the constant and is
+///    armed again; when it becomes active it starts afresh.
 
 #include <functional>
 #include <limits>
 #include <string>
+
+#include "poincare/framework/prerequisites.h"
 
 namespace poincare {
 
@@ -59,6 +69,16 @@ struct GuardOptions {
   /// default (infinity) samples at the integrator's steps and their interior points only
   /// (SimulatorOptions::guard_samples_per_step).
   double max_sampling_interval_sec = std::numeric_limits<double>::infinity();
+  /// The condition under which the guard can fire at all; empty: always. A hybrid system's
+  /// transition is active in its source mode; a walker's heelstrike only with the swing
+  /// foot in front (see the file comment for how activity meets crossings and re-arming).
+  std::function<bool(const LeafContext&)> active_when{};
+  /// What `active_when` reads. If that is neither time, continuous state, inputs nor cache
+  /// entries (a mode in discrete state, say), the condition can change only where those
+  /// sources jump: the simulator evaluates it at the start of a run, after events,
+  /// discrete updates and per-step updates, and not at all in between. Otherwise it is
+  /// evaluated at every sample of the guard.
+  Prerequisites active_when_prerequisites = Prerequisites::All();
 };
 
 /// A guard of a leaf system; made only by LeafSystem::DeclareGuard().
@@ -80,8 +100,22 @@ class Guard {
   bool has_reset() const { return static_cast<bool>(reset_); }
   const GuardOptions& get_options() const { return options_; }
 
-  /// Evaluates g in `context` (a context of this guard's system).
+  /// Evaluates g in `context` (a context of this guard's system); where the guard is
+  /// inactive, the constant inactive_value() instead.
   double Evaluate(const LeafContext& context) const;
+  /// g itself, whatever the activity; for callers that track activity (the Simulator).
+  double EvaluateFunction(const LeafContext& context) const { return function_(context); }
+  /// True if the guard can fire in `context` (GuardOptions::active_when; true without one).
+  bool IsActive(const LeafContext& context) const {
+    return !options_.active_when || options_.active_when(context);
+  }
+  bool has_activity_condition() const { return static_cast<bool>(options_.active_when); }
+  /// True if the activity condition reads only sources that change at events, discrete
+  /// and per-step updates, or between runs (GuardOptions::active_when_prerequisites).
+  bool activity_changes_only_at_events() const;
+  /// The value an inactive guard reads as: +1 for kFalling and kBoth, -1 for kRising (its
+  /// pre-crossing side).
+  double inactive_value() const { return direction_ == CrossingDirection::kRising ? -1.0 : 1.0; }
   /// Applies the reset, if any.
   void ApplyReset(LeafContext* context) const;
   /// True if going from `value_before` to `value_after` is a crossing in this guard's

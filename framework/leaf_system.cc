@@ -149,7 +149,7 @@ const Guard& LeafSystem::DeclareGuard(std::string name, CrossingDirection direct
                         ".");
   guards_.push_back(std::unique_ptr<Guard>(new Guard(this, num_guards(), std::move(name),
                                                      direction, std::move(function),
-                                                     std::move(reset), options)));
+                                                     std::move(reset), std::move(options))));
   return *guards_.back();
 }
 

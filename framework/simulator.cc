@@ -98,6 +98,12 @@ void Simulator::BuildSlots() {
       slot.direction = guard.get_direction();
       slot.max_sampling_interval = guard.get_options().max_sampling_interval_sec;
       min_sampling_interval_ = std::min(min_sampling_interval_, slot.max_sampling_interval);
+      slot.inactive_value = guard.inactive_value();
+      if (guard.has_activity_condition()) {
+        slot.activity = guard.activity_changes_only_at_events() ? Activity::kAtEvents
+                                                                : Activity::kPerSample;
+        ++num_activity_slots_;
+      }
       slots_.push_back(std::move(slot));
     }
     for (int u = 0; u < static_cast<int>(leaves[k]->periodic_discrete_updates().size()); ++u)
@@ -227,14 +233,39 @@ Simulator::Statistics Simulator::get_statistics() const {
 }
 
 double Simulator::EvaluateSlot(int k) {
-  ++stats_.guard_evaluations;
-  const GuardSlot& slot = slots_[k];
+  GuardSlot& slot = slots_[k];
   // An exception leaves through AdvanceTo(), which names this slot (no handler here: one
   // in the hot path costs more than the evaluation's bookkeeping).
   // Every other call into user code sets it to -1 first.
   evaluating_slot_ = k;
-  return slot.guard != nullptr ? slot.guard->Evaluate(context_->get_leaf_context(slot.leaf))
-                               : slot.witness(*context_);
+  if (slot.guard == nullptr) {
+    ++stats_.guard_evaluations;
+    return slot.witness(*context_);
+  }
+  const LeafContext& leaf = context_->get_leaf_context(slot.leaf);
+  if (slot.activity == Activity::kPerSample) slot.active = slot.guard->IsActive(leaf);
+  if (!slot.active) return slot.inactive_value;
+  ++stats_.guard_evaluations;
+  return slot.guard->EvaluateFunction(leaf);
+}
+
+bool Simulator::EvaluateBaseline() {
+  if (num_activity_slots_ > 0) {
+    for (int k = 0; k < static_cast<int>(slots_.size()); ++k) {
+      GuardSlot& slot = slots_[k];
+      if (slot.activity != Activity::kAtEvents) continue;
+      evaluating_slot_ = k;
+      slot.active = slot.guard->IsActive(context_->get_leaf_context(slot.leaf));
+    }
+  }
+  const bool finite = EvaluateAllSlots(&g_prev_);
+  MarkBaseline();
+  return finite;
+}
+
+void Simulator::MarkBaseline() {
+  if (num_activity_slots_ == 0) return;
+  for (GuardSlot& slot : slots_) slot.active_before = slot.active;
 }
 
 bool Simulator::EvaluateAllSlots(Eigen::VectorXd* values) {
@@ -367,7 +398,7 @@ void Simulator::Initialize() {
     if (slot.last_fired_time > t0) slot.last_fired_time = -std::numeric_limits<double>::infinity();
   if (last_per_step_time_ > t0) last_per_step_time_ = -1e300;
   withheld_reset_slot_ = -1;  // the context was changed: its state is the caller's
-  EvaluateAllSlots(&g_prev_);
+  EvaluateBaseline();
   for (int k = 0; k < static_cast<int>(slots_.size()); ++k) {
     GuardSlot& slot = slots_[k];
     slot.arming = Arming::kArmed;
@@ -422,9 +453,11 @@ bool Simulator::ApplyDueDiscreteUpdates(double t) {
 
 void Simulator::RunPerStepUpdates() {
   last_per_step_time_ = context_->get_time();
+  bool ran = false;
   for (int k = 0; k < context_->num_leaf_contexts(); ++k) {
     LeafContext& leaf = context_->GetMutableLeafContext(k);
     for (const auto& update : leaf.get_leaf_system().per_step_updates()) {
+      ran = true;
       evaluating_slot_ = -1;
       try {
         update(&leaf);
@@ -435,6 +468,19 @@ void Simulator::RunPerStepUpdates() {
       }
     }
   }
+  // An update may change the discrete or abstract state that an activity condition reads:
+  // a guard that became active starts from its value now (becoming active is no crossing).
+  if (!ran || num_activity_slots_ == 0) return;
+  for (int k = 0; k < static_cast<int>(slots_.size()); ++k) {
+    GuardSlot& slot = slots_[k];
+    if (slot.activity != Activity::kAtEvents) continue;
+    evaluating_slot_ = k;
+    const bool active = slot.guard->IsActive(context_->get_leaf_context(slot.leaf));
+    if (active == slot.active) continue;
+    slot.active = slot.active_before = active;
+    g_prev_[k] = active ? EvaluateSlot(k) : slot.inactive_value;
+  }
+  evaluating_slot_ = -1;
 }
 
 void Simulator::SampleLogs(double t) {
@@ -598,7 +644,7 @@ Simulator::Crossing Simulator::IsolateCrossing(int k, double a, double b, double
     if (!(t > a && t < b)) break;  // no double strictly inside: at the resolution of t
     SetContextToDense(t);
     const double g = EvaluateSlot(k);
-    if (IsTriggered(k, g_ref, g)) {
+    if (slots_[k].active && IsTriggered(k, g_ref, g)) {  // inactive at t: not crossed there
       b = t;
       fb = g;
       if (side == -1) fa *= 0.5;
@@ -689,7 +735,7 @@ void Simulator::ApplyWithheldReset() {
   Eigen::VectorXd g_before = g_prev_;
   g_before[k] = withheld_pre_value_;
   integrator_->Reset(t, context_->CopyContinuousStateVector());
-  EvaluateAllSlots(&g_prev_);
+  EvaluateBaseline();
   RearmAfterEvent({{k, t, options_.event_time_tolerance_sec}}, g_before, t);
   RunPerStepUpdates();
   if ((log_state_ || !port_logs_.empty()) && options_.log_period_sec <= 0.0) SampleLogs(t);
@@ -703,8 +749,7 @@ std::optional<SimulatorStatus> Simulator::FireEarliestGroup(double t0, double a,
   // Isolate each crossing in [a, b].
   std::vector<Crossing> crossings;
   for (int k = 0; k < num_slots; ++k)
-    if (slots_[k].arming == Arming::kArmed && IsTriggered(k, g_a[k], g_b[k]))
-      crossings.push_back(IsolateCrossing(k, a, b, g_a[k], g_b[k]));
+    if (CanFire(k, g_a[k], g_b[k])) crossings.push_back(IsolateCrossing(k, a, b, g_a[k], g_b[k]));
   // The group's time: the latest crossing within the tolerance of the earliest one.
   double t_min = std::numeric_limits<double>::infinity();
   for (const Crossing& c : crossings) t_min = std::min(t_min, c.time);
@@ -722,7 +767,7 @@ std::optional<SimulatorStatus> Simulator::FireEarliestGroup(double t0, double a,
       continue;
     }
     const double g = EvaluateSlot(c.slot);
-    if (IsTriggered(c.slot, g_a[c.slot], g)) group.push_back(c);
+    if (slots_[c.slot].active && IsTriggered(c.slot, g_a[c.slot], g)) group.push_back(c);
   }
   std::sort(group.begin(), group.end(),
             [](const Crossing& x, const Crossing& y) { return x.slot < y.slot; });
@@ -778,7 +823,7 @@ std::optional<SimulatorStatus> Simulator::FireEarliestGroup(double t0, double a,
     }
   }
   integrator_->Reset(t_event, context_->CopyContinuousStateVector());
-  if (!EvaluateAllSlots(&g_prev_)) return CheckGuardValues(g_prev_);
+  if (!EvaluateBaseline()) return CheckGuardValues(g_prev_);
   RearmAfterEvent(group, g_a, t_event);
   RunPerStepUpdates();
   if (log_state_ || !port_logs_.empty()) {
@@ -882,7 +927,7 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
     if (NextUpdateTime() <= t + 1e-12 * std::max(1.0, std::abs(t))) {
       ApplyDueDiscreteUpdates(t);
       integrator_->Reset(t, context_->CopyContinuousStateVector());
-      if (!EvaluateAllSlots(&g_prev_)) return Finish(*CheckGuardValues(g_prev_));
+      if (!EvaluateBaseline()) return Finish(*CheckGuardValues(g_prev_));
       RunPerStepUpdates();
       continue;
     }
@@ -933,7 +978,7 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
         return Finish(*CheckGuardValues(
             g_work_, m == 1 ? t0 : t0 + (t1 - t0) * (m - 1) / intervals));
       for (int k = 0; k < num_slots && !triggered; ++k)
-        triggered = slots_[k].arming == Arming::kArmed && IsTriggered(k, g_a[k], g_work_[k]);
+        triggered = CanFire(k, g_a[k], g_work_[k]);
       if (triggered) {
         a = m == 1 ? t0 : t0 + (t1 - t0) * (m - 1) / intervals;
         b = s;
@@ -946,6 +991,7 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
         CountWaitingSlots();
       }
       g_a = g_work_;
+      MarkBaseline();
     }
 
     if (!triggered) {

@@ -166,6 +166,7 @@ class Simulator {
     long long steps = 0;
     long long rejected_steps = 0;
     long long derivative_evaluations = 0;
+    /// Evaluations of guard functions and witnesses (inactive guards are not evaluated).
     long long guard_evaluations = 0;
     long long events = 0;
     long long discrete_updates = 0;
@@ -181,6 +182,9 @@ class Simulator {
   // sample after hold_until (so that its own isolation margin cannot count as a crossing
   // back); or disarmed inside the re-arm band, until |g| > guard_rearm_band.
   enum class Arming { kArmed, kHeld, kInBand };
+  // When a guard's activity condition (GuardOptions::active_when) is read: never (it has
+  // none), at the start and after events and updates only, or at every sample.
+  enum class Activity { kAlways, kAtEvents, kPerSample };
   struct GuardSlot {
     const Guard* guard = nullptr;  // null for a witness
     int leaf = -1;
@@ -194,6 +198,10 @@ class Simulator {
     bool warn_on_pass = false;
     long long fired = 0;
     double last_fired_time = -std::numeric_limits<double>::infinity();
+    Activity activity = Activity::kAlways;
+    bool active = true;          // at the latest evaluation
+    bool active_before = true;   // at the sample a crossing would start from
+    double inactive_value = 1.0;  // what an inactive guard reads as (guard.h)
   };
   // One isolated crossing: its bracket's far end and width.
   struct Crossing {
@@ -219,6 +227,18 @@ class Simulator {
   SimulatorStatus AdvanceToWithoutContext(double t_final_sec);
   // Returns false if a value is not finite (then CheckGuardValues() says which).
   bool EvaluateAllSlots(Eigen::VectorXd* values);
+  // g_prev_ after an event, an update or the start: reads the activity conditions that
+  // change only there, evaluates every slot, and makes that the baseline sample.
+  bool EvaluateBaseline();
+  // The latest sample becomes the one crossings start from (its activity included).
+  void MarkBaseline();
+  // A crossing of slot k from `before` (the baseline) to `after` (the latest sample) that
+  // can fire: armed, active at both samples, and crossed in its direction.
+  bool CanFire(int k, double before, double after) const {
+    const GuardSlot& slot = slots_[k];
+    return slot.arming == Arming::kArmed && slot.active && slot.active_before &&
+           IsTriggered(k, before, after);
+  }
   void CountWaitingSlots();
   bool IsTriggered(int k, double before, double after) const;
   void SetContextToDense(double t);
@@ -255,6 +275,7 @@ class Simulator {
   bool needs_initialize_ = true;
   std::vector<GuardSlot> slots_;
   int num_waiting_ = 0;
+  int num_activity_slots_ = 0;  // slots with an activity condition
   int evaluating_slot_ = -1;  // the guard being evaluated, for an exception's message  // slots held, in the band, or to watch for a pass
   int num_system_slots_ = 0;
   std::vector<UpdateSlot> updates_;

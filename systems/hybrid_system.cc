@@ -125,17 +125,23 @@ const HybridSystem::Transition& HybridSystem::DeclareTransition(
                         name, "' of system '", GetPathName(), "' has no guard function.");
   const int q_from = GetModeIndex(from);
   const int q_to = GetModeIndex(to);
-  // Outside its source mode the guard sits on its pre-crossing side and cannot fire.
-  const double inactive = direction == CrossingDirection::kRising ? -1.0 : 1.0;
-  Guard::Function gated = [q_from, inactive, guard = std::move(guard)](const LeafContext& c) {
-    return c.get_discrete_state(0)[0] == q_from ? guard(c) : inactive;
+  // Active in its source mode only (and where the caller's own condition holds): outside
+  // it the simulator does not evaluate the guard, which reads as its pre-crossing constant.
+  if (options.active_when) {
+    options.active_when_prerequisites.And(Source::kDiscreteState);
+  } else {
+    options.active_when_prerequisites = Prerequisites::Of({Source::kDiscreteState});
+  }
+  options.active_when = [q_from, also = std::move(options.active_when)](const LeafContext& c) {
+    return c.get_discrete_state(0)[0] == q_from && (!also || also(c));
   };
   const bool has_reset = static_cast<bool>(reset);
   Guard::Reset switching = [q_to, reset = std::move(reset)](LeafContext* c) {
     if (reset) reset(c);
     c->GetMutableDiscreteState(0)[0] = q_to;
   };
-  const Guard& declared = DeclareGuard(name, direction, std::move(gated), std::move(switching), options);
+  const Guard& declared =
+      DeclareGuard(name, direction, std::move(guard), std::move(switching), std::move(options));
   transitions_.push_back({std::move(name), q_from, q_to, direction, &declared, has_reset});
   return transitions_.back();
 }

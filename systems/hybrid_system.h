@@ -38,12 +38,13 @@ namespace poincare {
 ///   the mode index (0 .. num_modes() - 1) as a double. It is numeric, not abstract, so
 ///   that analysis code can read, copy and perturb the whole state of a diagram as
 ///   vectors. Subclasses declare the continuous state and any further groups.
-/// - Guards: one per transition, named after it. In every mode other than its source
-///   mode a transition's guard function returns a constant on its pre-crossing side
-///   (+1 for kFalling and kBoth, -1 for kRising), so it can never fire there; the value
-///   jumps only at events, and the simulator re-evaluates every guard after an event, so a
-///   jump is never taken for a crossing. A guard that becomes active on or beyond its
-///   surface waits until it has first left it to the pre-crossing side (guard.h).
+/// - Guards: one per transition, named after it, active only in its source mode
+///   (GuardOptions::active_when, a condition on the mode alone: the simulator checks it
+///   after events and does not evaluate the guard in any other mode; Guard::Evaluate()
+///   returns the pre-crossing constant there, +1 for kFalling and kBoth, -1 for kRising).
+///   A condition given in the transition's options is combined with the mode's. Becoming
+///   active is never a crossing: a guard that becomes active on or beyond its surface waits
+///   until it has first left it to the pre-crossing side (guard.h).
 /// - Resets: the transition's own reset (which may change continuous, discrete and
 ///   abstract state and read the inputs) runs first; then the mode is set to the target.
 ///   If the reset throws, the exception leaves Simulator::AdvanceTo() (the simulator does

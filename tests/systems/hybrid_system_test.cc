@@ -1,6 +1,8 @@
 // HybridSystem: modes, mode-gated transitions, resets, queries.
 #include "poincare/systems/hybrid_system.h"
 
+#include <stdexcept>
+
 #include <gtest/gtest.h>
 
 #include "poincare/framework/simulator.h"
@@ -54,6 +56,41 @@ TEST(HybridSystemTest, TransitionsFireOnlyInTheirSourceMode) {
     EXPECT_NEAR(log[k].time_sec, times[k], 1e-11);
   }
   EXPECT_EQ(clock.GetModeName(simulator.get_context()), "a");
+}
+
+// TwoModeClock's transitions with guard functions that throw when called outside their
+// source mode: the simulator does not evaluate a transition's guard in other modes.
+class StrictTwoModeClock final : public HybridSystem {
+ public:
+  StrictTwoModeClock() {
+    DeclareContinuousState(Eigen::VectorXd::Zero(1), {"x"});
+    auto unit_rate = [](const LeafContext&, Eigen::VectorXd* xdot) { (*xdot)[0] = 1.0; };
+    DeclareMode("a", unit_rate);
+    DeclareMode("b", unit_rate);
+    auto x_minus = [](double mode, double level) {
+      return [mode, level](const LeafContext& c) {
+        if (c.get_discrete_state(0)[0] != mode) throw std::logic_error("evaluated in another mode");
+        return c.get_continuous_state()[0] - level;
+      };
+    };
+    DeclareTransition("a_to_b", "a", "b", CrossingDirection::kRising, x_minus(0, 1.0),
+                      [](LeafContext* c) { c->GetMutableContinuousState()[0] = 0.0; });
+    DeclareTransition("b_to_a", "b", "a", CrossingDirection::kRising, x_minus(1, 0.5));
+  }
+};
+
+TEST(HybridSystemTest, ATransitionsGuardIsNotEvaluatedOutsideItsSourceMode) {
+  StrictTwoModeClock clock;
+  Simulator simulator(clock, TightOptions());
+  ASSERT_TRUE(simulator.AdvanceTo(2.7).succeeded());
+  // The same events as TransitionsFireOnlyInTheirSourceMode: t = 1, 1.5, 2, 2.5.
+  ASSERT_EQ(simulator.get_event_log().size(), 4);
+  EXPECT_NEAR(simulator.get_event_log()[3].time_sec, 2.5, 1e-11);
+  EXPECT_TRUE(clock.GetTransition("b_to_a").guard->activity_changes_only_at_events());
+  // Guard::Evaluate() outside the source mode is the pre-crossing constant (rising: -1).
+  auto context = clock.CreateDefaultContext();
+  EXPECT_EQ(clock.GetTransition("b_to_a").guard->Evaluate(static_cast<LeafContext&>(*context)),
+            -1.0);
 }
 
 TEST(HybridSystemTest, PeriodicLoggingKeepsResetsAtTheCrossing) {

@@ -1,12 +1,29 @@
 #pragma once
 /// @file
-/// Integrators for x' = f(t, x): fixed-step RK4 and adaptive Dormand-Prince 5(4), both
-/// with dense output on the last step (what event isolation uses).
+/// Integrators for x' = f(t, x): fixed-step RK4, adaptive explicit Dormand-Prince 5(4) and
+/// 8(5,3), and the implicit Radau IIA of order 5 for stiff problems, each with dense output
+/// on the last step (what event isolation uses).
 ///
 /// An integrator advances one step at a time, never beyond a limit it is given (the
 /// simulator's next discrete update or end time), and keeps the last step's interval
 /// [t_prev, t] so that Interpolate() gives x anywhere inside it. After a jump in the
-/// state (an event), Reset() restarts it. Units: SI (seconds).
+/// state (an event), Reset() restarts it. Units: SI (seconds); the tolerances are in the
+/// state's own units (absolute) or dimensionless (relative).
+///
+/// Which to choose (measured in docs/performance.md, "Integrators"):
+/// - kDormandPrince853 for smooth, non-stiff dynamics at tight tolerances (1e-9 and
+///   below, what limit cycles need): about 8x fewer steps and 4x fewer derivatives than
+///   Dormand-Prince 5(4) at 1e-12 on the coupled hoppers. It is the limit-cycle tools'
+///   default (MakeLimitCycleSimulatorOptions()).
+/// - kDormandPrince for loose tolerances (1e-6 and above), where its cheaper steps win,
+///   and for the simulator's own default (the seeds' results are computed with it).
+/// - kRadau5 when the dynamics are stiff: fast decaying modes (an electrical time constant,
+///   stiff contact) that hold an explicit method's step at its stability limit whatever the
+///   tolerance. Each step costs a Jacobian by differences (n evaluations of f, reused while
+///   Newton converges fast) and LU factorizations of n x n matrices, so it loses to the
+///   explicit methods on non-stiff problems. The explicit methods count stiffness detections
+///   (num_stiffness_detections()); the Simulator turns them into a warning naming kRadau5.
+/// - kRungeKutta4 for a fixed step (reproducible step sequence, real-time-like loops).
 
 #include <functional>
 #include <limits>
@@ -21,10 +38,20 @@ namespace poincare {
 using OdeFunction =
     std::function<void(double t_sec, const Eigen::VectorXd& x, Eigen::VectorXd* xdot)>;
 
-/// The integration methods.
+/// The integration methods (see the file comment for when to choose which).
 enum class IntegrationScheme {
   kRungeKutta4,    ///< Classic fourth order, fixed step; cubic Hermite dense output.
-  kDormandPrince,  ///< Dormand-Prince 5(4), adaptive, FSAL; fourth-order dense output.
+  /// Dormand-Prince 5(4), adaptive, FSAL, 6 derivatives a step; fourth-order dense output
+  /// (free).
+  kDormandPrince,
+  /// Dormand-Prince 8(5,3) (Hairer's DOP853), adaptive, FSAL, 12 derivatives a step;
+  /// seventh-order dense output, which costs 3 more derivatives in a step that is
+  /// interpolated (the Simulator interpolates every step while guards are declared).
+  kDormandPrince853,
+  /// Radau IIA of order 5 (Hairer's RADAU5), implicit and L-stable, for stiff problems:
+  /// simplified Newton with a Jacobian of f by forward differences; third-order dense
+  /// output from the collocation polynomial.
+  kRadau5,
 };
 
 /// Why a step did not complete.
@@ -40,9 +67,15 @@ struct IntegratorOptions {
   double fixed_step_sec = 1e-3;
   /// Dormand-Prince accepts a step when its error estimate e satisfies
   /// sqrt(mean_i (e_i / (absolute_tolerance + relative_tolerance * max(|x0_i|, |x1_i|)))^2) <= 1.
+  /// DOP853 uses the same weights on its blend of the fifth- and third-order estimates,
+  /// err5^2 / sqrt(err5^2 + 0.01 err3^2). Radau5 applies them to its third-order estimate
+  /// after transforming the tolerances as Hairer's RADAU5 does (relative 0.1 rtol^(2/3),
+  /// absolute that times atol / rtol), so that all three reach similar global errors at the
+  /// same settings.
   double relative_tolerance = 1e-10;
   double absolute_tolerance = 1e-10;
-  /// First step [s]; 0 picks one from f (Hairer, Norsett and Wanner's heuristic).
+  /// First step [s]; 0 picks one from f (Hairer, Norsett and Wanner's heuristic, for the
+  /// method's order).
   double initial_step_sec = 0.0;
   /// Largest step [s].
   double max_step_sec = std::numeric_limits<double>::infinity();
@@ -69,8 +102,16 @@ class Integrator {
   const Eigen::VectorXd& state() const { return x_; }
   double previous_time() const { return t_prev_; }
   const Eigen::VectorXd& previous_state() const { return x_prev_; }
-  /// x(t) for t in [previous_time(), time()], from the last step's dense output.
-  virtual void Interpolate(double t_sec, Eigen::VectorXd* x) const = 0;
+  /// x(t) for t in [previous_time(), time()], from the last step's dense output (the
+  /// state itself before the first step).
+  void Interpolate(double t_sec, Eigen::VectorXd* x) const {
+    const double h = t_ - t_prev_;
+    if (h <= 0.0) {
+      *x = x_;
+      return;
+    }
+    DoInterpolate((t_sec - t_prev_) / h, h, x);
+  }
   /// The step size the next Step() will try [s].
   double next_step_sec() const { return h_next_; }
   /// The end time [s] of the last attempted (accepted or rejected) step; after a failed
@@ -80,15 +121,39 @@ class Integrator {
   long long num_steps() const { return num_steps_; }
   long long num_rejected_steps() const { return num_rejected_; }
   long long num_derivative_evaluations() const { return num_f_evals_; }
+  /// How many times since construction the step size was found held at the method's
+  /// stability boundary on 15 accepted steps without 6 steps inside it between them
+  /// (Hairer's stiffness detection; explicit adaptive methods only, 0 for the others). A
+  /// positive count means the problem looks stiff there: an implicit method would take far
+  /// longer steps.
+  long long num_stiffness_detections() const { return num_stiffness_detections_; }
+  /// The time [s] of the last stiffness detection (NaN if there was none).
+  double last_stiffness_detection_time() const { return t_stiff_; }
   virtual const char* name() const = 0;
 
  protected:
   Integrator(OdeFunction f, const IntegratorOptions& options);
-  void EvalF(double t, const Eigen::VectorXd& x, Eigen::VectorXd* xdot) {
+  // Const so that a dense output computed on demand (Interpolate) can evaluate f.
+  void EvalF(double t, const Eigen::VectorXd& x, Eigen::VectorXd* xdot) const {
     ++num_f_evals_;
     f_(t, x, xdot);
   }
+  // Makes (t1, x1) the current point after an accepted step from (t_, x_).
+  void AcceptStep(double t1, const Eigen::VectorXd& x1) {
+    t_prev_ = t_;
+    x_prev_.swap(x_);
+    t_ = t1;
+    x_ = x1;
+    ++num_steps_;
+  }
+  // Hairer's stiffness test after an accepted step of size h: `df` = f(t, x1) - f(t, y),
+  // `dx` = x1 - y for a stage state y at the step's end; h |df| / |dx| above `boundary`
+  // (where the method's stability region meets the negative real axis, roughly) counts
+  // toward a detection.
+  void CheckStiffness(double h, double df_squared, double dx_squared, double boundary);
   virtual void DoReset() = 0;
+  // The dense output at s = (t - t_prev_) / h of the last step, of size h = t_ - t_prev_ > 0.
+  virtual void DoInterpolate(double s, double h, Eigen::VectorXd* x) const = 0;
   virtual StepOutcome DoStep(double t_limit_sec) = 0;
 
   OdeFunction f_;
@@ -101,7 +166,11 @@ class Integrator {
   double t_attempt_ = 0.0;
   long long num_steps_ = 0;
   long long num_rejected_ = 0;
-  long long num_f_evals_ = 0;
+  mutable long long num_f_evals_ = 0;
+  long long num_stiffness_detections_ = 0;
+  double t_stiff_ = std::numeric_limits<double>::quiet_NaN();
+  int stiff_steps_ = 0;      // consecutive steps beyond the boundary (with short breaks)
+  int non_stiff_steps_ = 0;  // steps inside the boundary since the last beyond it
 };
 
 }  // namespace poincare

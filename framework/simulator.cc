@@ -57,7 +57,7 @@ bool SimulatorOptions::IsValid(std::string* why) const {
   if (scheme == IntegrationScheme::kRungeKutta4 && !(integrator.fixed_step_sec > 0.0))
     return fail(internal::StrCat("SimulatorOptions::integrator.fixed_step_sec must be > 0 for "
                                  "RK4; it is ", integrator.fixed_step_sec, "."));
-  if (scheme == IntegrationScheme::kDormandPrince &&
+  if (scheme != IntegrationScheme::kRungeKutta4 &&
       !(integrator.relative_tolerance >= 0 && integrator.absolute_tolerance >= 0 &&
         integrator.relative_tolerance + integrator.absolute_tolerance > 0))
     return fail("SimulatorOptions::integrator tolerances must be >= 0 and not both zero.");
@@ -340,6 +340,7 @@ void Simulator::Initialize() {
     }
   };
   integrator_ = Integrator::Make(options_.scheme, std::move(f), options_.integrator);
+  stiffness_reported_ = 0;
   const double t0 = context_->get_time();
   integrator_->Reset(t0, context_->CopyContinuousStateVector());
   // (Update times are offset + k period, which can round a little past the time reached.)
@@ -544,15 +545,37 @@ SimulatorStatus Simulator::MakeStepTooSmallStatus() {
                              " needed a step below min_step_sec = ",
                              FormatNumber(options_.integrator.min_step_sec),
                              " s; the dynamics may blow up in finite time there.")
-          : internal::StrCat("Simulator::AdvanceTo(): the integrator ", integrator_->name(),
-                             " needed a step below min_step_sec = ",
-                             FormatNumber(options_.integrator.min_step_sec), " s at t = ",
-                             FormatNumber(t), " s to meet its tolerance; the dynamics may be "
-                             "stiff or discontinuous there (a missing guard?)."));
+          : integrator_->num_stiffness_detections() > 0
+                ? internal::StrCat("Simulator::AdvanceTo(): the integrator ", integrator_->name(),
+                                   " needed a step below min_step_sec = ",
+                                   FormatNumber(options_.integrator.min_step_sec), " s at t = ",
+                                   FormatNumber(t), " s; the problem looks stiff (its steps "
+                                   "were held at the method's stability limit, last at t = ",
+                                   FormatNumber(integrator_->last_stiffness_detection_time()),
+                                   " s): choose SimulatorOptions::scheme = "
+                                   "IntegrationScheme::kRadau5, an implicit method.")
+                : internal::StrCat("Simulator::AdvanceTo(): the integrator ", integrator_->name(),
+                                   " needed a step below min_step_sec = ",
+                                   FormatNumber(options_.integrator.min_step_sec), " s at t = ",
+                                   FormatNumber(t), " s to meet its tolerance; the dynamics may "
+                                   "be discontinuous there (a missing guard?), or stiff (then "
+                                   "choose SimulatorOptions::scheme = IntegrationScheme::kRadau5)."));
 }
 
 SimulatorStatus Simulator::Finish(SimulatorStatus status) {
   evaluating_slot_ = -1;
+  if (integrator_ != nullptr && integrator_->num_stiffness_detections() > stiffness_reported_) {
+    stiffness_reported_ = integrator_->num_stiffness_detections();
+    const double t_stiff = integrator_->last_stiffness_detection_time();
+    warnings_.push_back(
+        {t_stiff, "",
+         internal::StrCat("Simulator::AdvanceTo(): the problem looks stiff: the explicit "
+                          "integrator ", integrator_->name(), " had its steps held at its "
+                          "stability limit rather than by its tolerance (Hairer's test, last at "
+                          "t = ", FormatNumber(t_stiff), " s). An implicit method takes far "
+                          "longer steps there: choose SimulatorOptions::scheme = "
+                          "IntegrationScheme::kRadau5.")});
+  }
   // A run that stops early ends its periodic logs with the state where it stopped, so the
   // log always reaches the end of what was computed (a run that reaches its end time
   // keeps the period: the next AdvanceTo() continues it). A non-finite state is not

@@ -283,6 +283,8 @@ class Simulator {
   SimulatorStatus last_status_;
   Statistics stats_;
   long long base_steps_ = 0, base_rejected_ = 0, base_f_evals_ = 0;
+  // Stiffness detections of the current integrator already turned into a warning.
+  long long stiffness_reported_ = 0;
 };
 
 }  // namespace poincare

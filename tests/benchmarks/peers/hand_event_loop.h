@@ -39,6 +39,7 @@ struct HandEvent {
 };
 
 struct HandLoopOptions {
+  IntegrationScheme scheme = IntegrationScheme::kDormandPrince;
   IntegratorOptions integrator{};
   double event_time_tolerance_sec = 1e-12;
   int samples_per_step = 2;
@@ -67,7 +68,7 @@ HandLoopResult RunHandLoop(Model* model, double t0, Eigen::VectorXd x0, double t
   result.events.reserve(256);
   const Model* m = model;
   std::unique_ptr<Integrator> integrator = Integrator::Make(
-      IntegrationScheme::kDormandPrince,
+      options.scheme,
       [m](double t, const Eigen::VectorXd& x, Eigen::VectorXd* xdot) {
         m->derivatives(t, x, xdot);
       },

@@ -9,6 +9,8 @@ reset (16) k <- k_b - k_s sin(2 pi phi_other). Integration: solve_ivp's RK45 (Do
 
   hoppers_scipy.py simulate [--duration 100] [--repeats 3] [--events FILE]
                             [--method DOP853 --tolerance 3e-14]   (a reference run)
+                            [--method DOP853 --tolerance 1e-12 --atol 1e-14]  (SciPy's best
+                             method at rtol 1e-12)
   hoppers_scipy.py limit-cycle [--repeats 1]
 
 Each prints one JSON object. Times are of the solve alone (the interpreter's start and the
@@ -160,7 +162,8 @@ def simulate(args):
             for name, t in bottoms:
                 f.write("%s,%.17g\n" % (name, t))
     print(json.dumps({"scipy_sec": best, "scipy_cpu_sec": best_cpu, "bottoms": len(bottoms),
-                      "steps": STEPS[0], "scipy": scipy.__version__,
+                      "steps": STEPS[0], "method": METHOD, "rtol": RTOL, "atol": ATOL,
+                      "scipy": scipy.__version__,
                       "numpy": np.__version__}))
 
 
@@ -261,9 +264,11 @@ def main():
     p.add_argument("--events", default="")
     p.add_argument("--method", default="RK45")
     p.add_argument("--tolerance", type=float, default=1e-12)
+    p.add_argument("--atol", type=float, default=0.0, help="absolute tolerance; 0: --tolerance")
     args = p.parse_args()
     global METHOD, RTOL, ATOL
-    METHOD, RTOL, ATOL = args.method, args.tolerance, args.tolerance
+    METHOD, RTOL = args.method, args.tolerance
+    ATOL = args.atol if args.atol > 0.0 else args.tolerance
     if args.command == "simulate":
         simulate(args)
     else:

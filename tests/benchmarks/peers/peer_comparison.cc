@@ -8,6 +8,7 @@
 //   peer_comparison limit-cycle [--repeats N]
 //   peer_comparison ring     [--repeats N] [--sizes 1,10,100,1000]
 //   peer_comparison profile-hoppers [--repeats N]   (per-call costs, for docs/performance.md)
+//   peer_comparison dc-motor [--repeats N] [--scheme radau5|dop853|dp5]  (a stiff problem)
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -34,6 +35,8 @@
 #include "poincare/models/semiquad_gait.h"
 #include "poincare/models/semiquad_model.h"
 #include "poincare/models/vertical_hopper.h"
+#include "poincare/systems/constant.h"
+#include "poincare/systems/dc_motor.h"
 #include "poincare/systems/linear_system.h"
 #include "poincare/systems/multibody/multibody_model.h"
 #include "poincare/systems/mux.h"
@@ -83,6 +86,11 @@ struct Args {
   int steps = 10;
   std::string events_file;
   std::vector<int> sizes{1, 10, 100, 1000};
+  // The integrator: "dp5", "dop853" or "radau5". Empty: Dormand-Prince 5(4) for hoppers
+  // and limit-cycle (the rows against the hand-written loop and SciPy's RK45 compare the same
+  // method), Radau5 for dc-motor.
+  std::string scheme;
+  int guard_samples = -1;  // SimulatorOptions::guard_samples_per_step; -1: the default
 };
 
 Args Parse(int argc, char** argv) {
@@ -94,6 +102,8 @@ Args Parse(int argc, char** argv) {
     else if (k == "--duration") a.duration = std::stod(v);
     else if (k == "--steps") a.steps = std::stoi(v);
     else if (k == "--events") a.events_file = v;
+    else if (k == "--scheme") a.scheme = v;
+    else if (k == "--guard-samples") a.guard_samples = std::stoi(v);
     else if (k == "--sizes") {
       a.sizes.clear();
       std::stringstream ss(v);
@@ -192,7 +202,16 @@ class HandHoppers {
 };
 
 // The tolerances of `poincare simulate coupled-hoppers`.
-SimulatorOptions HopperSimulatorOptions() { return MakeLimitCycleSimulatorOptions(); }
+// MakeLimitCycleSimulatorOptions() with the integrator `scheme` (as Args::scheme; empty:
+// Dormand-Prince 5(4)).
+SimulatorOptions OptionsWithScheme(const std::string& scheme) {
+  SimulatorOptions options = MakeLimitCycleSimulatorOptions();
+  if (scheme == "dp5" || scheme.empty()) options.scheme = IntegrationScheme::kDormandPrince;
+  else if (scheme == "dop853") options.scheme = IntegrationScheme::kDormandPrince853;
+  else if (scheme == "radau5") options.scheme = IntegrationScheme::kRadau5;
+  else throw std::runtime_error("unknown scheme " + scheme);
+  return options;
+}
 
 void WriteEvents(const std::string& file, const std::vector<std::pair<std::string, double>>& ev) {
   if (file.empty()) return;
@@ -210,9 +229,11 @@ double MaxDifference(const std::vector<double>& a, const std::vector<double>& b)
 
 int RunHoppers(const Args& args) {
   const diagrams::CoupledHoppers hoppers;  // the CLI's defaults (Figure 2)
-  SimulatorOptions options = HopperSimulatorOptions();
+  SimulatorOptions options = OptionsWithScheme(args.scheme);
+  if (args.guard_samples >= 0) options.guard_samples_per_step = args.guard_samples;
   const double T = args.duration;
-  HandLoopOptions hand_options{.integrator = options.integrator,
+  HandLoopOptions hand_options{.scheme = options.scheme,
+                               .integrator = options.integrator,
                                .event_time_tolerance_sec = options.event_time_tolerance_sec,
                                .samples_per_step = options.guard_samples_per_step,
                                .rearm_band = options.guard_rearm_band};
@@ -281,6 +302,8 @@ int RunLimitCycle(const Args& args) {
   const diagrams::CoupledHoppers hoppers;
   const auto context = hoppers.get_diagram().CreateDefaultContext();
   LimitCycleFinderOptions options;
+  options.simulator = OptionsWithScheme(args.scheme);
+  if (args.guard_samples >= 0) options.simulator.guard_samples_per_step = args.guard_samples;
   options.section = MakeCoupledHoppersSection();
   options.warmup_crossings = 2;
   options.compute_monodromy = false;
@@ -602,6 +625,103 @@ int RunRing(const Args& args) {
   return 0;
 }
 
+// ------------------------------------------------------------------------------------------
+// A stiff problem: a DC motor in voltage mode with its armature inductance (electrical time
+// constant L / R = 10 us) spinning a rotor (mechanical time constant about 40 ms) from rest
+// under a 12 V step, for 1 s. The same data are in stiff_scipy.py. Linear, so the reference
+// is exact: x(t) = x_ss + exp(A t) (x0 - x_ss) for x = (i, omega).
+namespace dc {
+constexpr double kVolts = 12.0, kResistance = 1.0, kInductance = 1e-5, kTorqueConstant = 0.05;
+constexpr double kInertia = 1e-4, kDamping = 1e-5;
+constexpr double kSampleTimes[] = {1e-5, 3e-5, 1e-4, 1e-3, 1e-2, 0.1, 1.0};
+
+// J omega' = tau - b omega; input joint_torque, output omega.
+class Rotor final : public LeafSystem {
+ public:
+  Rotor() {
+    DeclareVectorInputPort("torque", 1);
+    DeclareContinuousState(Eigen::VectorXd::Zero(1), {"omega"});
+    DeclareVectorOutputPort(
+        "omega", 1,
+        [](const LeafContext& c, Eigen::VectorXd* y) { *y = c.get_continuous_state(); },
+        Prerequisites::Of({Source::kContinuousState}));
+  }
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+    (*xdot)[0] = (get_input_port(0).Eval(c)[0] - kDamping * c.get_continuous_state()[0]) / kInertia;
+  }
+};
+
+Eigen::Vector2d Exact(double t) {
+  Eigen::Matrix2d a;
+  a << -kResistance / kInductance, -kTorqueConstant / kInductance, kTorqueConstant / kInertia,
+      -kDamping / kInertia;
+  const Eigen::Vector2d b(kVolts / kInductance, 0.0);
+  const Eigen::Vector2d x_ss = -a.partialPivLu().solve(b);
+  // Sylvester's formula with A's real, distinct eigenvalues l1, l2:
+  // exp(A t) = (e^(l1 t) (A - l2 I) - e^(l2 t) (A - l1 I)) / (l1 - l2).
+  const double mean = 0.5 * a.trace(), det = a.determinant();
+  const double root = std::sqrt(mean * mean - det), l1 = mean + root, l2 = mean - root;
+  const Eigen::Matrix2d i2 = Eigen::Matrix2d::Identity();
+  const Eigen::Matrix2d e =
+      (std::exp(l1 * t) * (a - l2 * i2) - std::exp(l2 * t) * (a - l1 * i2)) / (l1 - l2);
+  return x_ss + e * (Eigen::Vector2d::Zero() - x_ss);
+}
+}  // namespace dc
+
+int RunDcMotor(const Args& args) {
+  DiagramBuilder builder;
+  DcMotorParams params;
+  params.torque_constant_N_m_per_A = dc::kTorqueConstant;
+  params.armature_resistance_ohm = dc::kResistance;
+  params.armature_inductance_H = dc::kInductance;
+  auto* motor = builder.AddNamedSystem(
+      "motor", std::make_unique<DcMotor>(DcMotorCommand::kVoltage, params));
+  auto* rotor = builder.AddNamedSystem("rotor", std::make_unique<dc::Rotor>());
+  auto* source = builder.AddNamedSystem("voltage", std::make_unique<Constant>(dc::kVolts));
+  builder.Connect(source->output_port(), motor->command_input_port());
+  builder.Connect(rotor->get_output_port(0), motor->joint_speed_input_port());
+  builder.Connect(motor->joint_torque_output_port(), rotor->get_input_port(0));
+  const auto diagram = builder.Build("dc_motor");
+  std::cout << "{\"runs\": [";
+  bool first = true;
+  for (double tol : {1e-4, 1e-6, 1e-8, 1e-10}) {
+    SimulatorOptions options = OptionsWithScheme(args.scheme.empty() ? "radau5" : args.scheme);
+    options.integrator.relative_tolerance = tol;
+    options.integrator.absolute_tolerance = tol;
+    // The error at the sample times, relative to the largest |i| and |omega| (the state's
+    // order is the diagram's: motor current, then rotor speed).
+    double error = 0.0;
+    long long steps = 0, evals = 0;
+    {
+      Simulator sim(*diagram, options);
+      for (double t : dc::kSampleTimes) {
+        const SimulatorStatus s = sim.AdvanceTo(t);
+        if (!s.succeeded()) throw std::runtime_error(s.FormatMessage());
+        const Eigen::VectorXd x = sim.get_context().CopyContinuousStateVector();
+        const Eigen::Vector2d exact = dc::Exact(t);
+        error = std::max({error, std::abs(x[0] - exact[0]) / 12.0,
+                          std::abs(x[1] - exact[1]) / 240.0});
+      }
+      steps = sim.get_statistics().steps;
+      evals = sim.get_statistics().derivative_evaluations;
+    }
+    Timing best;
+    for (int r = 0; r < args.repeats; ++r)
+      Time(&best, [&] {
+        Simulator sim(*diagram, options);
+        for (double t : dc::kSampleTimes) sim.AdvanceTo(t);
+      });
+    std::cout << (first ? "" : ", ") << "{\"tolerance\": " << Num(tol) << ", "
+              << best.Json("poincare") << ", \"error\": " << Num(error) << ", \"steps\": " << steps
+              << ", \"derivative_evaluations\": " << evals << "}";
+    first = false;
+  }
+  std::cout << "]}\n";
+  return 0;
+}
+
 }  // namespace
 }  // namespace poincare::peers
 
@@ -612,8 +732,9 @@ int main(int argc, char** argv) {
     if (args.command == "hoppers") return RunHoppers(args);
     if (args.command == "walker") return RunWalker(args);
     if (args.command == "limit-cycle") return RunLimitCycle(args);
+    if (args.command == "dc-motor") return RunDcMotor(args);
     if (args.command == "ring") return RunRing(args);
-    std::cerr << "usage: peer_comparison hoppers|walker|limit-cycle|ring [--repeats N] ...\n";
+    std::cerr << "usage: peer_comparison hoppers|walker|limit-cycle|ring|dc-motor [--repeats N] ...\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "peer_comparison: " << e.what() << "\n";

@@ -6,7 +6,9 @@
 #   - the SemiQuad walker for 10 steps: poincare against a bare MultibodyModel loop;
 #   - the coupled hoppers' limit cycle: FindLimitCycle against SciPy's Levenberg-Marquardt
 #     (least_squares) around solve_ivp;
-#   - rings of 1, 10, 100 and 1000 coupled oscillators: poincare against a hand-written loop.
+#   - rings of 1, 10, 100 and 1000 coupled oscillators: poincare against a hand-written loop;
+#   - the integrators: the hoppers' 100 s and limit cycle with Dormand-Prince 5(4) and 8(5,3)
+#     against SciPy's DOP853, and a stiff DC motor with Radau5 against SciPy's Radau.
 # Installs what is missing (Debian packages; root or sudo), builds the one program it needs
 # (Release) and prints one table.
 #
@@ -84,6 +86,22 @@ echo "peers: SemiQuad walker (C++)" >&2
 "$cpp" walker --repeats "$r_cpp" --events "$out/walker_events.csv" > "$out/walker.json"
 echo "peers: rings of oscillators (C++)" >&2
 "$cpp" ring --repeats "$r_cpp" > "$out/ring.json"
+echo "peers: integrators (hoppers with DP5 and DOP853, SciPy DOP853, the stiff DC motor)" >&2
+"$cpp" hoppers --repeats "$r_cpp" --scheme dp5 --events "$out/bottoms_poincare_dp5.csv" \
+    > "$out/hoppers_cpp_dp5.json"
+"$cpp" hoppers --repeats "$r_cpp" --scheme dop853 --events "$out/bottoms_poincare_dop853.csv" \
+    > "$out/hoppers_cpp_dop853.json"
+"$py" "$here/hoppers_scipy.py" simulate --repeats "$r_py" --method DOP853 --tolerance 1e-12 \
+    --atol 1e-14 --events "$out/bottoms_scipy_dop853.csv" > "$out/hoppers_scipy_dop853.json"
+"$cpp" limit-cycle --repeats "$r_cpp" --scheme dp5 > "$out/limit_cycle_cpp_dp5.json"
+"$cpp" limit-cycle --repeats "$r_cpp" --scheme dop853 > "$out/limit_cycle_cpp_dop853.json"
+"$py" "$here/hoppers_scipy.py" limit-cycle --repeats 1 --method DOP853 --tolerance 1e-12 \
+    --atol 1e-14 > "$out/limit_cycle_scipy_dop853.json"
+"$cpp" dc-motor --repeats "$r_cpp" --scheme radau5 > "$out/dc_motor_cpp_radau5.json"
+"$cpp" dc-motor --repeats "$r_cpp" --scheme dop853 > "$out/dc_motor_cpp_dop853.json"
+"$py" "$here/stiff_scipy.py" --repeats "$r_py" --methods Radau,DOP853 > "$out/dc_motor_scipy.json"
 uptime > "$out/load_after.txt"
 
 "$py" "$here/make_table.py" "$out"
+echo
+"$py" "$here/integrator_table.py" "$out"

@@ -243,7 +243,7 @@ void ReducedDynamicsSystem::SetThetaAndThetaDot(Context* context, double theta,
 
 void ReducedDynamicsSystem::DoCalcTimeDerivatives(const LeafContext& context,
                                                   Eigen::VectorXd* derivatives) const {
-  const Eigen::VectorXd& x = context.get_continuous_state();
+  const auto& x = context.get_continuous_state();
   (*derivatives)[0] = x[1];
   (*derivatives)[1] = dynamics_->CalcThetaDDot(x[0], x[1]);
 }

@@ -182,7 +182,7 @@ SemiQuadTransversePlant::SemiQuadTransversePlant(ManipulatorDynamics dynamics,
         [j, direction](const LeafContext& context) {
           const int mode = static_cast<int>(context.get_discrete_state(kModeGroup)[0]);
           if (mode != j) return direction == CrossingDirection::kRising ? -1.0 : 1.0;
-          const Eigen::VectorXd& x = context.get_continuous_state();
+          const auto& x = context.get_continuous_state();
           return CalcSemiQuadTransverseSwitch(j, x.head(5), x.tail(5));
         },
         [this, j](LeafContext* context) {
@@ -211,7 +211,7 @@ void SemiQuadTransversePlant::SetState(Context* context, int mode, const Eigen::
 
 void SemiQuadTransversePlant::DoCalcTimeDerivatives(const LeafContext& context,
                                                     Eigen::VectorXd* derivatives) const {
-  const Eigen::VectorXd& x = context.get_continuous_state();
+  const auto& x = context.get_continuous_state();
   const Eigen::VectorXd& u = get_input_port(0).Eval(context);
   Eigen::MatrixXd M;
   Eigen::VectorXd Cv, G;

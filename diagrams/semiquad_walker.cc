@@ -263,7 +263,7 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
   vdot_cache_ = DeclareVectorCacheEntry(
       "vdot_and_contact_force", 7,
       [this](const LeafContext& context, Eigen::VectorXd* out) {
-        const Eigen::VectorXd& x = context.get_continuous_state();
+        const auto& x = context.get_continuous_state();
         out->resize(7);
         out->tail(2).setZero();
         if (InDynamicDoubleSupport(context)) {
@@ -310,7 +310,7 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
           f->setConstant(std::numeric_limits<double>::quiet_NaN());
           return;
         }
-        const Eigen::VectorXd& x = context.get_continuous_state();
+        const auto& x = context.get_continuous_state();
         Eigen::Vector2d f2;
         dynamics_.calc_ground_reaction(x.head(5), x.tail(5), a.head(5), &f2);
         *f = f2 - a.tail(2);  // m (a_cm - g) less the rear foot's share
@@ -406,7 +406,7 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
   DeclareGuard("phase4_to_phase1", CrossingDirection::kFalling,
                in_mode(SemiQuadWalkerMode::kPhase4, 1.0, foot_height),
                [this, set_mode](LeafContext* c) {
-                 const Eigen::VectorXd& x = c->get_continuous_state();
+                 const auto& x = c->get_continuous_state();
                  SemiQuadVector q_plus, v_plus;
                  models::CalcSemiQuadRelabelling(ToSemiQuad(x.head(5)),
                                                  models::SemiQuadImpact::kPhase4To1, &q_plus);
@@ -488,7 +488,7 @@ void SemiQuadWalkerPlant::CalcDoubleSupportPath(const Eigen::VectorXd& q_start, 
 
 void SemiQuadWalkerPlant::DoCalcTimeDerivatives(const LeafContext& context,
                                                 Eigen::VectorXd* derivatives) const {
-  const Eigen::VectorXd& x = context.get_continuous_state();
+  const auto& x = context.get_continuous_state();
   if (ReadMode(context) == static_cast<int>(SemiQuadWalkerMode::kDoubleSupport) &&
       options_.double_support == SemiQuadDoubleSupport::kKinematic) {
     const Eigen::VectorXd& ds = context.get_discrete_state(kDoubleSupportGroup);

@@ -1,9 +1,25 @@
 #include "poincare/framework/context.h"
 
+#include <atomic>
+#include <cstdlib>
+#include <cstring>
+
 #include "poincare/framework/diagram_context.h"
+#include "poincare/framework/leaf_context.h"
 #include "poincare/framework/system.h"
 
 namespace poincare {
+
+namespace {
+bool CachingEnabledByEnvironment() {
+  const char* value = std::getenv("POINCARE_DISABLE_CACHING");
+  return value == nullptr || value[0] == '\0' || std::strcmp(value, "0") == 0;
+}
+std::atomic<bool>& DefaultCaching() {
+  static std::atomic<bool> enabled{CachingEnabledByEnvironment()};
+  return enabled;
+}
+}  // namespace
 
 Context::Context(const System* system)
     : system_(system),
@@ -13,9 +29,68 @@ Context::Context(const System* system)
 
 Context::~Context() = default;
 
+void Context::set_default_caching_enabled(bool enabled) { DefaultCaching().store(enabled); }
+bool Context::default_caching_enabled() { return DefaultCaching().load(); }
+
+void Context::BecomeRoot() {
+  auto root = std::make_unique<internal::ContextRoot>();
+  root->caching = default_caching_enabled();
+  if (root_ != nullptr) {
+    root->time_sec = root_->time_sec;
+    root->caching = root_->caching;
+  } else if (!leaves_.empty() && leaves_[0] != this && leaves_[0]->root_ != nullptr) {
+    root->time_sec = leaves_[0]->root_->time_sec;
+  }
+  root->xc = Eigen::VectorXd::Zero(num_xc_);
+  for (size_t k = 0; k < leaves_.size(); ++k) {
+    const LeafContext& leaf = *leaves_[k];
+    if (leaf.xc_.data() != nullptr && leaf.xc_.size() == leaf.num_xc_)
+      root->xc.segment(leaf_xc_offsets_[k], leaf.num_xc_) = leaf.xc_;
+  }
+  internal::ContextRoot* raw = root.get();
+  AttachToRoot(raw, 0);  // releases the subcontexts' former roots
+  owned_root_ = std::move(root);
+  ResolveLeafInputs();
+  for (LeafContext* leaf : leaves_) leaf->ComputeMasks();
+}
+
+void Context::ResolveLeafInputs() {
+  for (LeafContext* leaf : leaves_) leaf->ResolveInputs();
+}
+
+void Context::ResolveInput(int index, bool honor_fixed, internal::InputSlot* slot) const {
+  if (honor_fixed && has_fixed_input_[index]) {
+    slot->fixed_vector = &fixed_vector_inputs_[index];
+    slot->fixed_abstract = fixed_abstract_inputs_[index].get();
+    return;
+  }
+  if (parent_ != nullptr) parent_->ResolveSubsystemInput(index_in_parent_, index, honor_fixed, slot);
+}
+
+void Context::SetContinuousStateVector(const Eigen::Ref<const Eigen::VectorXd>& x) {
+  POINCARE_THROW_UNLESS(x.size() == num_xc_, "Context::SetContinuousStateVector(): system '",
+                        system_->GetPathName(), "' has ", num_xc_,
+                        " continuous states but the value has size ", x.size(), ".");
+  if (parent_ == nullptr) {
+    root_->xc = x;
+    root_->Bump(internal::kEpochContinuous);
+  } else {
+    SetContinuousStateThroughLeaves(x);
+  }
+}
+
+void Context::SetFrom(const Context& other) {
+  system_->ValidateContext(other, "Context::SetFrom()");
+  root_->time_sec = other.root_->time_sec;
+  DoSetFrom(other);
+  root_->Bump(internal::kEpochEverything);
+  ResolveLeafInputs();
+}
+
 std::unique_ptr<Context> Context::Clone() const {
   std::unique_ptr<Context> copy = system_->CreateDefaultContext();
   copy->SetFrom(*this);
+  copy->set_caching_enabled(is_caching_enabled());
   return copy;
 }
 
@@ -35,7 +110,16 @@ void Context::FixInputPortValue(int index, const Eigen::Ref<const Eigen::VectorX
                         port.GetDescription(), " has size ", port.size(),
                         " but the value has size ", value.size(), ".");
   fixed_vector_inputs_[index] = value;
+  const bool was_fixed = has_fixed_input_[index] != 0;
   has_fixed_input_[index] = 1;
+  // The slots already point at this value when it was fixed before.
+  if (!was_fixed) {
+    if (!input_slots_.empty()) {
+      static_cast<LeafContext*>(this)->ResolveInput(index);
+    } else {
+      ResolveLeafInputs();
+    }
+  }
   InvalidateInput(index);
 }
 
@@ -52,6 +136,11 @@ void Context::FixInputPortAbstractValue(int index, std::unique_ptr<AbstractValue
                         value->type_name(), "'.");
   fixed_abstract_inputs_[index] = std::move(value);
   has_fixed_input_[index] = 1;
+  if (!input_slots_.empty()) {
+    static_cast<LeafContext*>(this)->ResolveInput(index);
+  } else {
+    ResolveLeafInputs();
+  }
   InvalidateInput(index);
 }
 
@@ -69,13 +158,21 @@ void Context::CopyFixedInputsFrom(const Context& other) {
   }
 }
 
-const Eigen::VectorXd& Context::EvalVectorInput(int index) const {
+const Eigen::VectorXd& Context::EvalVectorInputSlow(int index) const {
   if (has_fixed_input_[index]) return fixed_vector_inputs_[index];
   if (parent_ != nullptr) return parent_->EvalSubsystemVectorInput(index_in_parent_, index);
   ThrowUnconnectedInput(index);
 }
 
 const AbstractValue& Context::EvalAbstractInput(int index) const {
+  if (!input_slots_.empty()) {
+    const internal::InputSlot& s = input_slots_[index];
+    if (s.entry != nullptr) {
+      if (!s.entry->IsValid(*root_)) internal::ComputeCacheSlot(*s.owner, s.cache_index);
+      return *s.entry->abstract;
+    }
+    if (s.fixed_abstract != nullptr) return *s.fixed_abstract;
+  }
   if (has_fixed_input_[index]) return *fixed_abstract_inputs_[index];
   if (parent_ != nullptr) return parent_->EvalSubsystemAbstractInput(index_in_parent_, index);
   ThrowUnconnectedInput(index);

@@ -14,6 +14,7 @@ DiagramContext::DiagramContext(const Diagram* diagram,
     Context& sub = *subcontexts_[s];
     sub.parent_ = this;
     sub.index_in_parent_ = s;
+    sub_xc_offsets_.push_back(num_xc_);
     for (int k = 0; k < sub.num_leaf_contexts(); ++k) {
       leaves.push_back(&sub.GetMutableLeafContext(k));
       offsets.push_back(num_xc_ + sub.leaf_continuous_state_offset(k));
@@ -24,29 +25,20 @@ DiagramContext::DiagramContext(const Diagram* diagram,
   for (size_t k = 0; k < leaves.size(); ++k)
     derivative_scratch_[k].resize(leaves[k]->num_continuous_states());
   SetLeaves(std::move(leaves), std::move(offsets));
+  BecomeRoot();
 }
 
 DiagramContext::~DiagramContext() = default;
 
-void DiagramContext::SetTime(double time_sec) {
-  time_sec_ = time_sec;
-  for (auto& sub : subcontexts_) sub->SetTime(time_sec);
+void DiagramContext::AttachToRoot(internal::ContextRoot* root, int xc_offset) {
+  root_ = root;
+  xc_offset_ = xc_offset;
+  owned_root_.reset();
+  for (int s = 0; s < num_subcontexts(); ++s)
+    subcontexts_[s]->AttachToRoot(root, xc_offset + sub_xc_offsets_[s]);
 }
 
-Eigen::VectorXd DiagramContext::CopyContinuousStateVector() const {
-  Eigen::VectorXd x(num_xc_);
-  for (int k = 0; k < num_leaf_contexts(); ++k) {
-    const LeafContext& leaf = get_leaf_context(k);
-    x.segment(leaf_continuous_state_offset(k), leaf.num_continuous_states()) =
-        leaf.get_continuous_state();
-  }
-  return x;
-}
-
-void DiagramContext::SetContinuousStateVector(const Eigen::Ref<const Eigen::VectorXd>& x) {
-  POINCARE_THROW_UNLESS(x.size() == num_xc_, "DiagramContext::SetContinuousStateVector(): ",
-                        "diagram '", diagram_->GetPathName(), "' has ", num_xc_,
-                        " continuous states but the value has size ", x.size(), ".");
+void DiagramContext::SetContinuousStateThroughLeaves(const Eigen::Ref<const Eigen::VectorXd>& x) {
   for (int k = 0; k < num_leaf_contexts(); ++k) {
     LeafContext& leaf = GetMutableLeafContext(k);
     const int n = leaf.num_continuous_states();
@@ -54,13 +46,27 @@ void DiagramContext::SetContinuousStateVector(const Eigen::Ref<const Eigen::Vect
   }
 }
 
-void DiagramContext::SetFrom(const Context& other) {
+void DiagramContext::DoSetFrom(const Context& other) {
   diagram_->ValidateContext(other, "DiagramContext::SetFrom()");
   const auto& source = static_cast<const DiagramContext&>(other);
-  time_sec_ = source.time_sec_;
   CopyFixedInputsFrom(source);
-  for (int s = 0; s < num_subcontexts(); ++s) subcontexts_[s]->SetFrom(*source.subcontexts_[s]);
+  for (int s = 0; s < num_subcontexts(); ++s) subcontexts_[s]->DoSetFrom(*source.subcontexts_[s]);
   for (int i = 0; i < diagram_->num_input_ports(); ++i) InvalidateInput(i);
+}
+
+void DiagramContext::ResolveOutput(int port, internal::InputSlot* slot) const {
+  const Diagram::PortLocator& source = diagram_->get_exported_output_source(port);
+  subcontexts_[source.subsystem]->ResolveOutput(source.port, slot);
+}
+
+void DiagramContext::ResolveSubsystemInput(int subsystem, int port, bool honor_fixed,
+                                           internal::InputSlot* slot) const {
+  const Diagram::InputSource& source = diagram_->get_input_source(subsystem, port);
+  if (source.from_diagram_input) {
+    ResolveInput(source.port, honor_fixed, slot);
+  } else if (source.subsystem >= 0) {
+    subcontexts_[source.subsystem]->ResolveOutput(source.port, slot);
+  }
 }
 
 const Eigen::VectorXd& DiagramContext::EvalVectorOutput(int index) const {

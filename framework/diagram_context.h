@@ -1,9 +1,11 @@
 #pragma once
 /// @file
 /// DiagramContext: the context of a Diagram — one subcontext per subsystem, in the
-/// diagram's order, plus the diagram's own time and fixed input values. Inputs of a
-/// subsystem are evaluated through the diagram's connections; invalidation of an output
-/// travels to the inputs it feeds. Units: SI.
+/// diagram's order, plus the diagram's own fixed input values. As a root it owns the time
+/// and the contiguous continuous state of every leaf below it (context.h). Inputs of a
+/// leaf are resolved through the diagram's connections once, when the tree is made;
+/// invalidation of an output (by a leaf-level change) travels to the inputs it feeds.
+/// Units: SI.
 
 #include <memory>
 #include <vector>
@@ -24,12 +26,6 @@ class DiagramContext final : public Context {
   const Context& get_subcontext(int index) const { return *subcontexts_.at(index); }
   Context& GetMutableSubcontext(int index) { return *subcontexts_.at(index); }
 
-  void SetTime(double time_sec) final;
-  int num_continuous_states() const final { return num_xc_; }
-  Eigen::VectorXd CopyContinuousStateVector() const final;
-  void SetContinuousStateVector(const Eigen::Ref<const Eigen::VectorXd>& x) final;
-  void SetFrom(const Context& other) final;
-
   const Eigen::VectorXd& EvalVectorOutput(int index) const final;
   const AbstractValue& EvalAbstractOutput(int index) const final;
 
@@ -38,16 +34,22 @@ class DiagramContext final : public Context {
   const AbstractValue& EvalSubsystemAbstractInput(int subsystem, int port) const;
   bool SubsystemInputHasValue(int subsystem, int port) const;
   void OnSubsystemOutputInvalidated(int subsystem, int port) const;
+  void ResolveSubsystemInput(int subsystem, int port, bool honor_fixed,
+                             internal::InputSlot* slot) const;
 
   // Scratch space for the leaves' derivatives (used by Diagram).
   std::vector<Eigen::VectorXd>& derivative_scratch() const { return derivative_scratch_; }
 
  private:
   void InvalidateInput(int index) const final;
+  void DoSetFrom(const Context& other) final;
+  void SetContinuousStateThroughLeaves(const Eigen::Ref<const Eigen::VectorXd>& x) final;
+  void ResolveOutput(int port, internal::InputSlot* slot) const final;
+  void AttachToRoot(internal::ContextRoot* root, int xc_offset) final;
 
   const Diagram* diagram_;
   std::vector<std::unique_ptr<Context>> subcontexts_;
-  int num_xc_ = 0;
+  std::vector<int> sub_xc_offsets_;  // of each subcontext's state within this context's
   mutable std::vector<Eigen::VectorXd> derivative_scratch_;
 };
 

@@ -6,14 +6,18 @@
 
 namespace poincare {
 
+namespace internal {
+void ComputeCacheSlot(const LeafContext& owner, int cache_index) { owner.ComputeEntry(cache_index); }
+}  // namespace internal
+
 LeafContext::LeafContext(const LeafSystem* system)
     : Context(system),
       leaf_system_(system),
       dependents_(&system->GetDependents()),
-      xc_(system->default_continuous_state()),
       xd_(system->default_discrete_state()),
       params_(system->default_numeric_parameters()),
       cache_(system->num_cache_entries()) {
+  num_xc_ = system->num_continuous_states();
   for (const auto& value : system->default_abstract_state()) xa_.push_back(value->Clone());
   for (int c = 0; c < system->num_cache_entries(); ++c) {
     const CacheEntryDeclaration& entry = system->get_cache_entry(c);
@@ -23,18 +27,34 @@ LeafContext::LeafContext(const LeafSystem* system)
       cache_[c].abstract = entry.model_value->Clone();
     }
   }
+  for (int s = 0; s < system->num_scratch_entries(); ++s)
+    scratch_.push_back(system->get_scratch_model_value(s).Clone());
+  input_slots_.resize(system->num_input_ports());
   SetLeaves({this}, {0});
+  BecomeRoot();
+  xc_ = system->default_continuous_state();
 }
 
 LeafContext::~LeafContext() = default;
 
-void LeafContext::SetTime(double time_sec) {
-  time_sec_ = time_sec;
-  InvalidateSource(Source::kTime);
+void LeafContext::AttachToRoot(internal::ContextRoot* root, int xc_offset) {
+  root_ = root;
+  xc_offset_ = xc_offset;
+  owned_root_.reset();
+  new (&xc_) StateView(root->xc.data() + xc_offset, num_xc_);
+  for (internal::CacheSlot& slot : cache_) {
+    slot.valid = false;
+    slot.stamp = 0;
+    slot.mask_state = 0;
+  }
 }
 
-Eigen::VectorXd& LeafContext::GetMutableContinuousState() {
-  InvalidateSource(Source::kContinuousState);
+LeafContext::StateView& LeafContext::GetMutableContinuousState() {
+  if (is_root()) {
+    root_data().Bump(internal::kEpochContinuous);
+  } else {
+    InvalidateSource(Source::kContinuousState);
+  }
   return xc_;
 }
 
@@ -43,15 +63,29 @@ void LeafContext::SetContinuousState(const Eigen::Ref<const Eigen::VectorXd>& x)
                         leaf_system_->GetPathName(), "' has ", xc_.size(),
                         " continuous states but the value has size ", x.size(), ".");
   xc_ = x;
-  InvalidateSource(Source::kContinuousState);
+  if (is_root()) {
+    root_data().Bump(internal::kEpochContinuous);
+  } else {
+    InvalidateSource(Source::kContinuousState);
+  }
 }
 
-const Eigen::VectorXd& LeafContext::get_discrete_state(int group) const {
-  POINCARE_THROW_UNLESS(group >= 0 && group < num_discrete_state_groups(),
-                        "LeafContext::get_discrete_state(): system '",
-                        leaf_system_->GetPathName(), "' has ", num_discrete_state_groups(),
-                        " discrete-state groups; group ", group, " does not exist.");
-  return xd_[group];
+void LeafContext::ThrowNoDiscreteGroup(int group) const {
+  internal::ThrowLogicError(internal::StrCat(
+      "LeafContext::get_discrete_state(): system '", leaf_system_->GetPathName(), "' has ",
+      num_discrete_state_groups(), " discrete-state groups; group ", group, " does not exist."));
+}
+
+void LeafContext::ThrowNoAbstractState(int index) const {
+  internal::ThrowLogicError(internal::StrCat(
+      "LeafContext::get_abstract_state(): system '", leaf_system_->GetPathName(), "' has ",
+      num_abstract_states(), " abstract states; index ", index, " does not exist."));
+}
+
+void LeafContext::ThrowNoParameter(int index) const {
+  internal::ThrowLogicError(internal::StrCat(
+      "LeafContext::get_numeric_parameter(): system '", leaf_system_->GetPathName(), "' has ",
+      num_numeric_parameters(), " numeric parameters; index ", index, " does not exist."));
 }
 
 Eigen::VectorXd& LeafContext::GetMutableDiscreteState(int group) {
@@ -70,26 +104,10 @@ void LeafContext::SetDiscreteState(int group, const Eigen::Ref<const Eigen::Vect
   InvalidateSource(Source::kDiscreteState);
 }
 
-const AbstractValue& LeafContext::get_abstract_state_value(int index) const {
-  POINCARE_THROW_UNLESS(index >= 0 && index < num_abstract_states(),
-                        "LeafContext::get_abstract_state(): system '", leaf_system_->GetPathName(),
-                        "' has ", num_abstract_states(), " abstract states; index ", index,
-                        " does not exist.");
-  return *xa_[index];
-}
-
 AbstractValue& LeafContext::GetMutableAbstractStateValue(int index) {
   get_abstract_state_value(index);
   InvalidateSource(Source::kAbstractState);
   return *xa_[index];
-}
-
-const Eigen::VectorXd& LeafContext::get_numeric_parameter(int index) const {
-  POINCARE_THROW_UNLESS(index >= 0 && index < num_numeric_parameters(),
-                        "LeafContext::get_numeric_parameter(): system '",
-                        leaf_system_->GetPathName(), "' has ", num_numeric_parameters(),
-                        " numeric parameters; index ", index, " does not exist.");
-  return params_[index];
 }
 
 Eigen::VectorXd& LeafContext::GetMutableNumericParameter(int index) {
@@ -108,10 +126,9 @@ void LeafContext::SetNumericParameter(int index, const Eigen::Ref<const Eigen::V
   InvalidateSource(Source::kParameters);
 }
 
-void LeafContext::SetFrom(const Context& other) {
+void LeafContext::DoSetFrom(const Context& other) {
   leaf_system_->ValidateContext(other, "LeafContext::SetFrom()");
   const auto& source = static_cast<const LeafContext&>(other);
-  time_sec_ = source.time_sec_;
   xc_ = source.xc_;
   xd_ = source.xd_;
   for (int i = 0; i < num_abstract_states(); ++i) xa_[i]->SetFrom(*source.xa_[i]);
@@ -142,7 +159,7 @@ void LeafContext::InvalidateInput(int index) const {
 }
 
 void LeafContext::InvalidateEntry(int cache_index) const {
-  CacheValue& value = cache_[cache_index];
+  internal::CacheSlot& value = cache_[cache_index];
   if (!value.valid) return;
   value.valid = false;
   for (int d : dependents_->of_cache[cache_index])
@@ -154,7 +171,9 @@ void LeafContext::InvalidateEntry(int cache_index) const {
 
 void LeafContext::ComputeEntry(int cache_index) const {
   const CacheEntryDeclaration& entry = leaf_system_->get_cache_entry(cache_index);
-  CacheValue& value = cache_[cache_index];
+  internal::CacheSlot& value = cache_[cache_index];
+  // Stamped before the calculation: a source changed during it leaves the entry stale.
+  const std::uint64_t stamp = root_data().clock;
   if (entry.data_type == PortDataType::kVector) {
     entry.calc_vector(*this, &value.vector);
     POINCARE_THROW_UNLESS(value.vector.size() == entry.size, "LeafSystem: the calc function of ",
@@ -165,19 +184,8 @@ void LeafContext::ComputeEntry(int cache_index) const {
     entry.calc_abstract(*this, value.abstract.get());
   }
   ++value.computations;
+  value.stamp = stamp;
   value.valid = true;
-}
-
-const Eigen::VectorXd& LeafContext::EvalVectorOutput(int index) const {
-  const int c = leaf_system_->output_cache_index(index);
-  if (!cache_[c].valid) ComputeEntry(c);
-  return cache_[c].vector;
-}
-
-const AbstractValue& LeafContext::EvalAbstractOutput(int index) const {
-  const int c = leaf_system_->output_cache_index(index);
-  if (!cache_[c].valid) ComputeEntry(c);
-  return *cache_[c].abstract;
 }
 
 const Eigen::VectorXd& LeafContext::EvalCacheVector(int cache_index) const {
@@ -185,8 +193,59 @@ const Eigen::VectorXd& LeafContext::EvalCacheVector(int cache_index) const {
                             cache_[cache_index].abstract == nullptr,
                         "LeafContext::EvalCacheVector(): system '", leaf_system_->GetPathName(),
                         "' has no vector cache entry ", cache_index, ".");
-  if (!cache_[cache_index].valid) ComputeEntry(cache_index);
-  return cache_[cache_index].vector;
+  return EvalVectorEntry(cache_index);
+}
+
+const AbstractValue& LeafContext::EvalCacheAbstract(int cache_index) const {
+  POINCARE_THROW_UNLESS(cache_index >= 0 && cache_index < static_cast<int>(cache_.size()) &&
+                            cache_[cache_index].abstract != nullptr,
+                        "LeafContext::EvalCacheEntry(): system '", leaf_system_->GetPathName(),
+                        "' has no typed cache entry ", cache_index, ".");
+  return EvalAbstractEntry(cache_index);
+}
+
+void LeafContext::ResolveOutput(int port, internal::InputSlot* slot) const {
+  const int c = leaf_system_->output_cache_index(port);
+  slot->entry = &cache_[c];
+  slot->owner = this;
+  slot->cache_index = c;
+}
+
+void LeafContext::ResolveInput(int index) {
+  input_slots_[index] = {};
+  Context::ResolveInput(index, true, &input_slots_[index]);
+}
+
+void LeafContext::ResolveInputs() {
+  for (int i = 0; i < static_cast<int>(input_slots_.size()); ++i) ResolveInput(i);
+}
+
+// The epoch kinds entry `cache_index` depends on: its own time and continuous-state
+// prerequisites, those of the entries it lists, and those of whatever feeds the inputs it
+// reads (connections only: a fixed value has no epoch; fixing one walks the dependents).
+std::uint32_t LeafContext::ComputeMask(int cache_index) const {
+  internal::CacheSlot& slot = cache_[cache_index];
+  if (slot.mask_state == 2) return slot.mask;
+  if (slot.mask_state == 1) return ~0u;  // a cycle (rejected by Build()): be conservative
+  slot.mask_state = 1;
+  const Prerequisites& p = leaf_system_->get_cache_entry(cache_index).prerequisites;
+  std::uint32_t mask = 1u << internal::kEpochEverything;
+  if (p.depends_on(Source::kTime)) mask |= 1u << internal::kEpochTime;
+  if (p.depends_on(Source::kContinuousState)) mask |= 1u << internal::kEpochContinuous;
+  for (int d : p.cache_entries()) mask |= ComputeMask(d);
+  for (int i = 0; i < leaf_system_->num_input_ports(); ++i) {
+    if (!p.depends_on_input(i)) continue;
+    internal::InputSlot upstream;
+    Context::ResolveInput(i, false, &upstream);
+    if (upstream.entry != nullptr) mask |= upstream.owner->ComputeMask(upstream.cache_index);
+  }
+  slot.mask = mask;
+  slot.mask_state = 2;
+  return mask;
+}
+
+void LeafContext::ComputeMasks() const {
+  for (int c = 0; c < static_cast<int>(cache_.size()); ++c) ComputeMask(c);
 }
 
 }  // namespace poincare

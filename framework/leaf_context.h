@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// LeafContext: the values of one LeafSystem — time, continuous state x, discrete-state
-/// groups, abstract states, numeric parameters, fixed inputs, and its cache.
+/// LeafContext: the values of one LeafSystem — its view of the continuous state x (a
+/// segment of the root's vector), discrete-state groups, abstract states, numeric
+/// parameters, fixed inputs, its cache and its scratch entries.
 ///
 /// Accessors named get_* are O(1) and change nothing. Anything that writes (Set*,
 /// GetMutable*) invalidates exactly the cache entries that depend on what it changes
@@ -19,35 +20,40 @@ namespace poincare {
 
 class LeafContext final : public Context {
  public:
+  /// A view of this leaf's segment of the root's continuous state.
+  using StateView = Eigen::Map<Eigen::VectorXd>;
+
   explicit LeafContext(const LeafSystem* system);
   ~LeafContext() override;
 
   const LeafSystem& get_leaf_system() const { return *leaf_system_; }
 
-  void SetTime(double time_sec) final;
-
   // Continuous state.
-  int num_continuous_states() const final { return static_cast<int>(xc_.size()); }
-  const Eigen::VectorXd& get_continuous_state() const { return xc_; }
+  /// The continuous state: a read-only view into the root's vector (no copy). Bind it
+  /// with `const auto& x = context.get_continuous_state();` (binding it to a
+  /// `const Eigen::VectorXd&` would copy it into a temporary).
+  const StateView& get_continuous_state() const { return xc_; }
   /// Invalidates what depends on the continuous state, then returns it for writing.
-  Eigen::VectorXd& GetMutableContinuousState();
+  StateView& GetMutableContinuousState();
   /// @throws std::exception on a size mismatch.
   void SetContinuousState(const Eigen::Ref<const Eigen::VectorXd>& x);
-  Eigen::VectorXd CopyContinuousStateVector() const final { return xc_; }
-  void SetContinuousStateVector(const Eigen::Ref<const Eigen::VectorXd>& x) final {
-    SetContinuousState(x);
-  }
 
   // Discrete state.
   int num_discrete_state_groups() const { return static_cast<int>(xd_.size()); }
-  const Eigen::VectorXd& get_discrete_state(int group = 0) const;
+  const Eigen::VectorXd& get_discrete_state(int group = 0) const {
+    if (group < 0 || group >= num_discrete_state_groups()) ThrowNoDiscreteGroup(group);
+    return xd_[group];
+  }
   Eigen::VectorXd& GetMutableDiscreteState(int group = 0);
   void SetDiscreteState(int group, const Eigen::Ref<const Eigen::VectorXd>& value);
   const std::vector<Eigen::VectorXd>& get_discrete_state_groups() const { return xd_; }
 
   // Abstract state.
   int num_abstract_states() const { return static_cast<int>(xa_.size()); }
-  const AbstractValue& get_abstract_state_value(int index) const;
+  const AbstractValue& get_abstract_state_value(int index) const {
+    if (index < 0 || index >= num_abstract_states()) ThrowNoAbstractState(index);
+    return *xa_[index];
+  }
   template <typename T>
   const T& get_abstract_state(int index) const {
     return get_abstract_state_value(index).get_value<T>();
@@ -60,15 +66,22 @@ class LeafContext final : public Context {
 
   // Numeric parameters.
   int num_numeric_parameters() const { return static_cast<int>(params_.size()); }
-  const Eigen::VectorXd& get_numeric_parameter(int index) const;
+  const Eigen::VectorXd& get_numeric_parameter(int index) const {
+    if (index < 0 || index >= num_numeric_parameters()) ThrowNoParameter(index);
+    return params_[index];
+  }
   Eigen::VectorXd& GetMutableNumericParameter(int index);
   void SetNumericParameter(int index, const Eigen::Ref<const Eigen::VectorXd>& value);
 
-  void SetFrom(const Context& other) final;
-
-  const Eigen::VectorXd& EvalVectorOutput(int index) const final;
-  const AbstractValue& EvalAbstractOutput(int index) const final;
+  const Eigen::VectorXd& EvalVectorOutput(int index) const final {
+    return EvalVectorEntry(leaf_system_->output_cache_index(index));
+  }
+  const AbstractValue& EvalAbstractOutput(int index) const final {
+    return EvalAbstractEntry(leaf_system_->output_cache_index(index));
+  }
   const Eigen::VectorXd& EvalCacheVector(int cache_index) const;
+  /// Evaluates an abstract (typed) cache entry; see LeafSystem::EvalCacheEntry().
+  const AbstractValue& EvalCacheAbstract(int cache_index) const;
   /// Invalidates every cache entry (after a change the dependency tracking cannot see).
   void InvalidateAllCacheEntries() const;
 
@@ -78,25 +91,49 @@ class LeafContext final : public Context {
     return cache_[cache_index].computations;
   }
 
+  /// Scratch entry `index` (see LeafSystem::DeclareScratchEntry()): a per-context
+  /// workspace, writable from a const context, never validated or copied.
+  AbstractValue& GetMutableScratchValue(int index) const { return *scratch_[index]; }
+
  private:
-  struct CacheValue {
-    bool valid = false;
-    long long computations = 0;
-    Eigen::VectorXd vector;
-    std::unique_ptr<AbstractValue> abstract;
-  };
+  friend void internal::ComputeCacheSlot(const LeafContext& owner, int cache_index);
+  const Eigen::VectorXd& EvalVectorEntry(int c) const {
+    const internal::CacheSlot& slot = cache_[c];
+    if (!slot.IsValid(root_data())) ComputeEntry(c);
+    return slot.vector;
+  }
+  const AbstractValue& EvalAbstractEntry(int c) const {
+    const internal::CacheSlot& slot = cache_[c];
+    if (!slot.IsValid(root_data())) ComputeEntry(c);
+    return *slot.abstract;
+  }
   void InvalidateInput(int index) const final;
+  void DoSetFrom(const Context& other) final;
+  void SetContinuousStateThroughLeaves(const Eigen::Ref<const Eigen::VectorXd>& x) final {
+    SetContinuousState(x);
+  }
+  void ResolveOutput(int port, internal::InputSlot* slot) const final;
+  void AttachToRoot(internal::ContextRoot* root, int xc_offset) final;
+  void ResolveInputs();
+  void ResolveInput(int index);
+  std::uint32_t ComputeMask(int cache_index) const;
+  void ComputeMasks() const;
   void InvalidateSource(Source source) const;
   void InvalidateEntry(int cache_index) const;
   void ComputeEntry(int cache_index) const;
+  [[noreturn]] void ThrowNoDiscreteGroup(int group) const;
+  [[noreturn]] void ThrowNoAbstractState(int index) const;
+  [[noreturn]] void ThrowNoParameter(int index) const;
 
+  friend class Context;
   const LeafSystem* leaf_system_;
   const LeafSystem::Dependents* dependents_;
-  Eigen::VectorXd xc_;
+  StateView xc_{nullptr, 0};
   std::vector<Eigen::VectorXd> xd_;
   std::vector<std::unique_ptr<AbstractValue>> xa_;
   std::vector<Eigen::VectorXd> params_;
-  mutable std::vector<CacheValue> cache_;
+  mutable std::vector<internal::CacheSlot> cache_;
+  std::vector<std::unique_ptr<AbstractValue>> scratch_;
 };
 
 }  // namespace poincare

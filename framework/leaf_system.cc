@@ -106,6 +106,33 @@ int LeafSystem::DeclareVectorCacheEntry(std::string name, int size, VectorCalc c
   return AddCacheEntry(std::move(entry));
 }
 
+int LeafSystem::DeclareAbstractCacheEntryErased(
+    std::string name, std::unique_ptr<AbstractValue> model,
+    std::function<void(const LeafContext&, AbstractValue*)> calc, Prerequisites prerequisites) {
+  auto entry = std::make_unique<CacheEntryDeclaration>();
+  entry->name = std::move(name);
+  entry->prerequisites = std::move(prerequisites);
+  entry->data_type = PortDataType::kAbstract;
+  entry->model_value = std::move(model);
+  entry->calc_abstract = std::move(calc);
+  return AddCacheEntry(std::move(entry));
+}
+
+const AbstractValue& LeafSystem::EvalCacheAbstract(const LeafContext& context,
+                                                   int cache_index) const {
+  ValidateContext(context, "LeafSystem::EvalCacheEntry()");
+  return context.EvalCacheAbstract(cache_index);
+}
+
+AbstractValue& LeafSystem::GetMutableScratchValue(const LeafContext& context, int index) const {
+  ValidateContext(context, "LeafSystem::GetMutableScratch()");
+  POINCARE_THROW_UNLESS(index >= 0 && index < num_scratch_entries(),
+                        "LeafSystem::GetMutableScratch(): system '", GetPathName(), "' has ",
+                        num_scratch_entries(), " scratch entries; index ", index,
+                        " does not exist.");
+  return context.GetMutableScratchValue(index);
+}
+
 void LeafSystem::DeclareContinuousState(const Eigen::VectorXd& default_value,
                                         std::vector<std::string> names) {
   CheckNotFinalized("DeclareContinuousState()");

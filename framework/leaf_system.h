@@ -50,6 +50,28 @@ struct CacheEntryDeclaration {
   int output_port_index = -1;  ///< The output port this entry serves, or -1.
 };
 
+namespace internal {
+// A typed index of a leaf system's cache (Kind 0) or scratch (Kind 1) entries.
+template <typename T, int Kind>
+class TypedIndex {
+ public:
+  TypedIndex() = default;
+  explicit TypedIndex(int index) : index_(index) {}
+  int get() const { return index_; }
+  bool is_valid() const { return index_ >= 0; }
+
+ private:
+  int index_ = -1;
+};
+}  // namespace internal
+
+/// A typed handle to a cache entry declared with LeafSystem::DeclareCacheEntry<T>().
+template <typename T>
+using CacheIndex = internal::TypedIndex<T, 0>;
+/// A typed handle to a scratch entry declared with LeafSystem::DeclareScratchEntry<T>().
+template <typename T>
+using ScratchIndex = internal::TypedIndex<T, 1>;
+
 class LeafSystem : public System {
  public:
   using VectorCalc = std::function<void(const LeafContext&, Eigen::VectorXd*)>;
@@ -91,6 +113,8 @@ class LeafSystem : public System {
     std::vector<std::vector<int>> of_cache;  // by cache entry
   };
   const Dependents& GetDependents() const;
+  int num_scratch_entries() const { return static_cast<int>(scratch_models_.size()); }
+  const AbstractValue& get_scratch_model_value(int index) const { return *scratch_models_[index]; }
   const Eigen::VectorXd& default_continuous_state() const { return default_xc_; }
   const std::vector<Eigen::VectorXd>& default_discrete_state() const { return default_xd_; }
   const std::vector<std::unique_ptr<AbstractValue>>& default_abstract_state() const {
@@ -133,6 +157,36 @@ class LeafSystem : public System {
   int DeclareVectorCacheEntry(std::string name, int size, VectorCalc calc,
                               Prerequisites prerequisites = Prerequisites::All());
 
+  /// Declares a cached value of any type T, computed by `calc` from the context when it is
+  /// evaluated and its prerequisites changed (as outputs are). `model_value` is its
+  /// initial value in every context (calc writes into a copy of it, so it can hold
+  /// preallocated storage). Returns the handle for EvalCacheEntry() and
+  /// Prerequisites::AndCacheEntry(handle.get()).
+  template <typename T>
+  CacheIndex<T> DeclareCacheEntry(std::string name, T model_value,
+                                  std::function<void(const LeafContext&, T*)> calc,
+                                  Prerequisites prerequisites = Prerequisites::All()) {
+    auto erased = [calc = std::move(calc)](const LeafContext& c, AbstractValue* v) {
+      calc(c, &v->get_mutable_value<T>());
+    };
+    return CacheIndex<T>(DeclareAbstractCacheEntryErased(
+        std::move(name), AbstractValue::Make<T>(std::move(model_value)), std::move(erased),
+        std::move(prerequisites)));
+  }
+  /// Declares a scratch entry: a per-context mutable workspace of type T (a solver's
+  /// memory, a multibody workspace, an inner context), writable from a const context
+  /// with GetMutableScratch(). It has no validity and no prerequisites; each context
+  /// starts from a copy of `model_value`, and Context::SetFrom() does not copy it (a clone
+  /// gets the model value). It must not carry information between evaluations that a
+  /// result depends on. A context is used by one thread at a time, so no lock is needed.
+  template <typename T>
+  ScratchIndex<T> DeclareScratchEntry(std::string name, T model_value) {
+    CheckNotFinalized("DeclareScratchEntry()");
+    scratch_names_.push_back(std::move(name));
+    scratch_models_.push_back(AbstractValue::Make<T>(std::move(model_value)));
+    return ScratchIndex<T>(num_scratch_entries() - 1);
+  }
+
   /// Declares the continuous state with its default value (and optional element names).
   void DeclareContinuousState(const Eigen::VectorXd& default_value,
                               std::vector<std::string> names = {});
@@ -172,6 +226,16 @@ class LeafSystem : public System {
 
   /// Evaluates an internal cache entry declared with DeclareVectorCacheEntry().
   const Eigen::VectorXd& EvalCacheVector(const LeafContext& context, int cache_index) const;
+  /// Evaluates a typed cache entry (recomputed only when its prerequisites changed).
+  template <typename T>
+  const T& EvalCacheEntry(const LeafContext& context, CacheIndex<T> index) const {
+    return EvalCacheAbstract(context, index.get()).template get_value<T>();
+  }
+  /// The scratch entry `index` of `context`, for writing (see DeclareScratchEntry()).
+  template <typename T>
+  T& GetMutableScratch(const LeafContext& context, ScratchIndex<T> index) const {
+    return GetMutableScratchValue(context, index.get()).template get_mutable_value<T>();
+  }
 
  private:
   friend class Diagram;  // calls DoCalcTimeDerivatives() on its leaves without re-validation
@@ -183,6 +247,11 @@ class LeafSystem : public System {
       std::string name, std::unique_ptr<AbstractValue> model,
       std::function<void(const LeafContext&, AbstractValue*)> calc, Prerequisites prereqs);
   int AddCacheEntry(std::unique_ptr<CacheEntryDeclaration> entry);
+  int DeclareAbstractCacheEntryErased(std::string name, std::unique_ptr<AbstractValue> model,
+                                      std::function<void(const LeafContext&, AbstractValue*)> calc,
+                                      Prerequisites prerequisites);
+  const AbstractValue& EvalCacheAbstract(const LeafContext& context, int cache_index) const;
+  AbstractValue& GetMutableScratchValue(const LeafContext& context, int index) const;
   void ComputeDependents() const;
   void CheckNotFinalized(const char* function) const;
 
@@ -197,6 +266,8 @@ class LeafSystem : public System {
   std::vector<std::function<void(LeafContext*)>> per_step_updates_;
   std::vector<std::unique_ptr<CacheEntryDeclaration>> cache_entries_;
   std::vector<int> output_cache_index_;
+  std::vector<std::string> scratch_names_;
+  std::vector<std::unique_ptr<AbstractValue>> scratch_models_;
   mutable std::once_flag dependents_once_;
   mutable Dependents dependents_;
   mutable bool finalized_ = false;

@@ -40,9 +40,9 @@ void CheckContextAndKind(const PortBase& port, const Context& context, PortDataT
 }
 }  // namespace
 
-const Eigen::VectorXd& InputPort::Eval(const Context& context) const {
+void InputPort::ThrowCannotEval(const Context& context) const {
   CheckContextAndKind(*this, context, PortDataType::kVector, "InputPort::Eval()");
-  return context.EvalVectorInput(get_index());
+  internal::ThrowLogicError("InputPort::Eval(): unreachable");
 }
 
 const AbstractValue& InputPort::EvalAbstract(const Context& context) const {

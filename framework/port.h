@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "poincare/framework/abstract_value.h"
+#include "poincare/framework/context.h"
 #include "poincare/framework/prerequisites.h"
 
 namespace poincare {
@@ -73,9 +74,14 @@ class InputPort final : public PortBase {
       : PortBase(system, index, std::move(name), true, data_type, size,
                  std::move(element_names), std::move(model_value)) {}
 
-  /// Evaluates a vector input in `context` (a context of this port's system).
+  /// Evaluates a vector input in `context` (a context of this port's system). O(1): the
+  /// context holds a pointer to the value that feeds it.
   /// @throws std::exception if the port is abstract, or is neither connected nor fixed.
-  const Eigen::VectorXd& Eval(const Context& context) const;
+  const Eigen::VectorXd& Eval(const Context& context) const {
+    if (&context.get_system() != &get_system() || get_data_type() != PortDataType::kVector)
+      ThrowCannotEval(context);
+    return context.EvalVectorInput(get_index());
+  }
   /// Evaluates an abstract input as a T. @throws std::exception on a type mismatch.
   template <typename T>
   const T& Eval(const Context& context) const {
@@ -84,6 +90,9 @@ class InputPort final : public PortBase {
   const AbstractValue& EvalAbstract(const Context& context) const;
   /// True if a value is available: connected in a diagram, or fixed in the context.
   bool HasValue(const Context& context) const;
+
+ private:
+  [[noreturn]] void ThrowCannotEval(const Context& context) const;
 };
 
 /// An output port, computed on demand from its system's Context and cached there.

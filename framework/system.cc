@@ -34,21 +34,16 @@ std::string System::GetPathName() const {
   return parent_ ? parent_->GetPathName() + "/" + own : own;
 }
 
-const InputPort& System::get_input_port(int index) const {
-  POINCARE_THROW_UNLESS(index >= 0 && index < num_input_ports(), "System::get_input_port(): ",
-                        "system '", GetPathName(), "' has ", num_input_ports(),
-                        " input ports, so index ", index, " is out of range; its inputs are ",
-                        ListPortNames(input_ports_), ".");
-  return *input_ports_[index];
-}
-
-const OutputPort& System::get_output_port(int index) const {
-  POINCARE_THROW_UNLESS(index >= 0 && index < num_output_ports(),
-                        "System::get_output_port(): system '", GetPathName(), "' has ",
-                        num_output_ports(), " output ports, so index ", index,
-                        " is out of range; its outputs are ", ListPortNames(output_ports_),
-                        ".");
-  return *output_ports_[index];
+void System::ThrowPortOutOfRange(int index, bool is_input) const {
+  if (is_input)
+    internal::ThrowLogicError(internal::StrCat(
+        "System::get_input_port(): system '", GetPathName(), "' has ", num_input_ports(),
+        " input ports, so index ", index, " is out of range; its inputs are ",
+        ListPortNames(input_ports_), "."));
+  internal::ThrowLogicError(internal::StrCat(
+      "System::get_output_port(): system '", GetPathName(), "' has ", num_output_ports(),
+      " output ports, so index ", index, " is out of range; its outputs are ",
+      ListPortNames(output_ports_), "."));
 }
 
 const InputPort& System::GetInputPort(std::string_view name) const {

@@ -48,9 +48,15 @@ class System {
   int num_input_ports() const { return static_cast<int>(input_ports_.size()); }
   int num_output_ports() const { return static_cast<int>(output_ports_.size()); }
   /// @throws std::exception if `index` is out of range.
-  const InputPort& get_input_port(int index) const;
+  const InputPort& get_input_port(int index) const {
+    if (index < 0 || index >= num_input_ports()) ThrowPortOutOfRange(index, true);
+    return *input_ports_[index];
+  }
   /// @throws std::exception if `index` is out of range.
-  const OutputPort& get_output_port(int index) const;
+  const OutputPort& get_output_port(int index) const {
+    if (index < 0 || index >= num_output_ports()) ThrowPortOutOfRange(index, false);
+    return *output_ports_[index];
+  }
   /// Finds a port by name, O(number of ports).
   /// @throws std::exception if there is none; the message lists the valid names.
   const InputPort& GetInputPort(std::string_view name) const;
@@ -110,6 +116,7 @@ class System {
   friend class Diagram;
   friend class DiagramBuilder;
   void CheckPortName(const std::string& name, bool is_input) const;
+  [[noreturn]] void ThrowPortOutOfRange(int index, bool is_input) const;
 
   std::string name_;
   const Diagram* parent_ = nullptr;

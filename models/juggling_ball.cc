@@ -39,7 +39,7 @@ JugglingBall::JugglingBall(const Params& params) : params_(params) {
   DeclareVectorOutputPort(
       "period", 1,
       [](const LeafContext& c, Eigen::VectorXd* y) {
-        const Eigen::VectorXd& x = c.get_continuous_state();
+        const auto& x = c.get_continuous_state();
         (*y)[0] = CalcFlightTime({.restitution = c.get_numeric_parameter(0)[0],
                                   .gravity = c.get_numeric_parameter(1)[0]},
                                  std::max(x[0], 0.0), x[1]);

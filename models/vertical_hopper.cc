@@ -86,14 +86,14 @@ VerticalHopper::VerticalHopper(const Params& params) : params_(params) {
   DeclareMode("compression", [this](const LeafContext& c, Eigen::VectorXd* xdot) {
     const double w = c.get_numeric_parameter(omega_param_)[0];
     const double b = c.get_numeric_parameter(beta_param_)[0];
-    const Eigen::VectorXd& x = c.get_continuous_state();
+    const auto& x = c.get_continuous_state();
     (*xdot)[0] = x[1];
     (*xdot)[1] = -w * w * (1.0 + b * b) * x[0] - 2.0 * w * b * x[1];
   });
   DeclareMode("decompression", [this](const LeafContext& c, Eigen::VectorXd* xdot) {
     const double w2 = c.get_numeric_parameter(omega_param_)[0] * c.get_discrete_state(1)[2];
     const double b = c.get_numeric_parameter(beta_param_)[0];
-    const Eigen::VectorXd& x = c.get_continuous_state();
+    const auto& x = c.get_continuous_state();
     (*xdot)[0] = x[1];
     (*xdot)[1] = -w2 * w2 * (1.0 + b * b) * x[0] - 2.0 * w2 * b * x[1];
   });

@@ -212,7 +212,7 @@ int SimbodyPlant::AddPointOutput(const std::string& name, const std::string& lin
   DeclareVectorOutputPort(
       name + "_velocity", 3,
       [this, point](const LeafContext& context, Eigen::VectorXd* v) {
-        const Eigen::VectorXd& x = context.get_continuous_state();
+        const auto& x = context.get_continuous_state();
         Eigen::Vector3d v_WP_W;
         model_.CalcPointVelocityInWorld(GetWorkspace(context), x.head(nq_), x.tail(nv_),
                                         point.link, point.p_LoP_L, &v_WP_W);
@@ -358,7 +358,7 @@ void SimbodyPlant::CalcForwardDynamicsValue(const LeafContext& context,
                                             Eigen::VectorXd* vdot) const {
   PlantScratch::Buffers& b = context.get_abstract_state<PlantScratch>(workspace_state_).get();
   CalcInputForce(context, &b.tau);
-  const Eigen::VectorXd& x = context.get_continuous_state();
+  const auto& x = context.get_continuous_state();
   const Eigen::VectorXd& r = context.get_numeric_parameter(reflected_rotor_inertia_parameter_index());
   if ((r.array() == 0.0).all()) {
     model_.CalcForwardDynamics(b.workspace.get(), x.head(nq_), x.tail(nv_), b.tau, vdot);
@@ -382,7 +382,7 @@ void SimbodyPlant::CalcForwardDynamicsValue(const LeafContext& context,
 void SimbodyPlant::DoCalcTimeDerivatives(const LeafContext& context,
                                          Eigen::VectorXd* derivatives) const {
   const Eigen::VectorXd& vdot = EvalCacheVector(context, forward_dynamics_cache_);
-  const Eigen::VectorXd& x = context.get_continuous_state();
+  const auto& x = context.get_continuous_state();
   if (nq_ == nv_) {
     derivatives->head(nq_) = x.tail(nv_);
   } else {
@@ -411,7 +411,7 @@ void SimbodyPlant::CalcMassMatrix(const Context& context, Eigen::MatrixXd* M) co
 
 void SimbodyPlant::CalcBiasTerm(const Context& context, Eigen::VectorXd* Cv) const {
   const LeafContext& leaf = GetMyContext(context, "SimbodyPlant::CalcBiasTerm()");
-  const Eigen::VectorXd& x = leaf.get_continuous_state();
+  const auto& x = leaf.get_continuous_state();
   model_.CalcBiasTerm(GetWorkspace(leaf), x.head(nq_), x.tail(nv_), Cv);
 }
 
@@ -422,7 +422,7 @@ void SimbodyPlant::CalcGravityTerm(const Context& context, Eigen::VectorXd* G) c
 
 double SimbodyPlant::CalcKineticEnergy(const Context& context) const {
   const LeafContext& leaf = GetMyContext(context, "SimbodyPlant::CalcKineticEnergy()");
-  const Eigen::VectorXd& x = leaf.get_continuous_state();
+  const auto& x = leaf.get_continuous_state();
   const Eigen::VectorXd& r = leaf.get_numeric_parameter(reflected_rotor_inertia_parameter_index());
   const auto v = x.tail(nv_);
   return model_.CalcKineticEnergy(GetWorkspace(leaf), x.head(nq_), v) +
@@ -446,7 +446,7 @@ void SimbodyPlant::CalcPointVelocityInWorld(const Context& context, const std::s
                                             const Eigen::Vector3d& p_LoP_L,
                                             Eigen::Vector3d* v_WP_W) const {
   const LeafContext& leaf = GetMyContext(context, "SimbodyPlant::CalcPointVelocityInWorld()");
-  const Eigen::VectorXd& x = leaf.get_continuous_state();
+  const auto& x = leaf.get_continuous_state();
   model_.CalcPointVelocityInWorld(GetWorkspace(leaf), x.head(nq_), x.tail(nv_), link, p_LoP_L,
                                   v_WP_W);
 }
@@ -470,14 +470,14 @@ void SimbodyPlant::CalcCenterOfMassVelocityInWorld(const Context& context,
                                                    Eigen::Vector3d* v_WScm_W) const {
   const LeafContext& leaf =
       GetMyContext(context, "SimbodyPlant::CalcCenterOfMassVelocityInWorld()");
-  const Eigen::VectorXd& x = leaf.get_continuous_state();
+  const auto& x = leaf.get_continuous_state();
   model_.CalcCenterOfMassVelocityInWorld(GetWorkspace(leaf), x.head(nq_), x.tail(nv_), v_WScm_W);
 }
 
 void SimbodyPlant::CalcBaseReactionForce(const Context& context, Eigen::Vector3d* f_W) const {
   const LeafContext& leaf = GetMyContext(context, "SimbodyPlant::CalcBaseReactionForce()");
   const Eigen::VectorXd& vdot = EvalCacheVector(leaf, forward_dynamics_cache_);
-  const Eigen::VectorXd& x = leaf.get_continuous_state();
+  const auto& x = leaf.get_continuous_state();
   model_.CalcBaseReactionForce(GetWorkspace(leaf), x.head(nq_), x.tail(nv_), vdot, f_W);
 }
 

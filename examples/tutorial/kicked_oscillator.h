@@ -55,7 +55,7 @@ class KickedOscillator final : public poincare::LeafSystem {
   void DoCalcTimeDerivatives(const poincare::LeafContext& c, Eigen::VectorXd* xdot) const final {
     const double omega = c.get_numeric_parameter(0)[0];
     const double zeta = c.get_numeric_parameter(1)[0];
-    const Eigen::VectorXd& x = c.get_continuous_state();
+    const auto& x = c.get_continuous_state();
     (*xdot)[0] = x[1];
     (*xdot)[1] = -2.0 * zeta * omega * x[1] - omega * omega * x[0];
   }

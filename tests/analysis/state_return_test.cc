@@ -32,7 +32,7 @@ class BookkeepingOscillator final : public LeafSystem {
         [counter_gain](LeafContext* c) {
           Eigen::VectorXd& d = c->GetMutableDiscreteState(0);
           const double strength = 1.0 + counter_gain * (std::fmod(d[0], 2.0) == 0 ? 1.0 : -1.0);
-          Eigen::VectorXd& x = c->GetMutableContinuousState();
+          auto& x = c->GetMutableContinuousState();
           x[1] -= strength / (1.0 + x[1] * x[1]);
           d[0] += 1.0;
           d[1] = c->get_time();
@@ -43,7 +43,7 @@ class BookkeepingOscillator final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
-    const Eigen::VectorXd& x = c.get_continuous_state();
+    const auto& x = c.get_continuous_state();
     *xdot << x[1], -x[0] - 0.2 * x[1];
   }
 };

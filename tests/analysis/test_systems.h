@@ -42,7 +42,7 @@ class KickedOscillator final : public LeafSystem {
         [](const LeafContext& ctx) { return ctx.get_continuous_state()[0]; },
         [](LeafContext* ctx) {
           const double c = ctx->get_numeric_parameter(1)[0];
-          Eigen::VectorXd& x = ctx->GetMutableContinuousState();
+          auto& x = ctx->GetMutableContinuousState();
           x[1] = x[1] - c / (1.0 + x[1] * x[1]);
         });
   }

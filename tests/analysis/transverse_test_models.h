@@ -226,7 +226,7 @@ class FlippingCartPole final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const final {
-    const Eigen::VectorXd& x = context.get_continuous_state();
+    const auto& x = context.get_continuous_state();
     const double u = get_input_port(0).Eval(context)[0];
     const Eigen::Matrix2d m = plant_.CalcMassMatrix(x.head(2));
     xdot->head(2) = x.tail(2);

@@ -43,12 +43,12 @@ class SimplestWalker final : public LeafSystem {
     DeclareGuard(
         "heelstrike", CrossingDirection::kFalling,
         [stance_condition](const LeafContext& c) {
-          const Eigen::VectorXd& x = c.get_continuous_state();
+          const auto& x = c.get_continuous_state();
           const double surface = 2 * x[0] - x[1];  // > 0 while the swing foot is above
           return stance_condition ? std::max(surface, x[0] + kMinStanceAngle) : surface;
         },
         [](LeafContext* c) {
-          Eigen::VectorXd& x = c->GetMutableContinuousState();
+          auto& x = c->GetMutableContinuousState();
           const double th = x[0], thd = x[2], c2 = std::cos(2 * th);
           x << -th, -2 * th, c2 * thd, c2 * (1 - c2) * thd;
         });
@@ -70,7 +70,7 @@ class SimplestWalker final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
-    const Eigen::VectorXd& x = c.get_continuous_state();
+    const auto& x = c.get_continuous_state();
     const double gamma = c.get_numeric_parameter(0)[0];
     const double s = std::sin(x[0] - gamma);
     *xdot << x[2], x[3], s, s + std::sin(x[1]) * (x[2] * x[2] - std::cos(x[0] - gamma));
@@ -106,7 +106,7 @@ class CompassGait final : public LeafSystem {
     DeclareGuard(
         "heelstrike", CrossingDirection::kFalling,
         [swing_in_front, slope = p.slope](const LeafContext& c) {
-          const Eigen::VectorXd& x = c.get_continuous_state();
+          const auto& x = c.get_continuous_state();
           const double height = 2 * slope - x[0] - x[1];  // > 0 while the swing foot is above
           return swing_in_front ? std::max(height, x[1] - x[0]) : height;
         },
@@ -128,7 +128,7 @@ class CompassGait final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
-    const Eigen::VectorXd& x = c.get_continuous_state();
+    const auto& x = c.get_continuous_state();
     const double m = p_.mass_leg, mh = p_.mass_hip, a = p_.a, b = p_.b, l = a + b, g = p_.gravity;
     const double co = std::cos(x[1] - x[0]), s = std::sin(x[0] - x[1]);
     Eigen::Matrix2d M;
@@ -139,7 +139,7 @@ class CompassGait final : public LeafSystem {
     xdot->tail(2) = M.ldlt().solve(-bias);
   }
 
-  void Impact(Eigen::VectorXd* x) const {
+  void Impact(LeafContext::StateView* x) const {
     const double m = p_.mass_leg, mh = p_.mass_hip, a = p_.a, b = p_.b, l = a + b;
     const double st = (*x)[0], sw = (*x)[1];
     const double cst = std::cos(st), sst = std::sin(st), csw = std::cos(sw), ssw = std::sin(sw);

@@ -108,7 +108,7 @@ class AcrobotPlant final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const final {
-    const Eigen::VectorXd& x = context.get_continuous_state();
+    const auto& x = context.get_continuous_state();
     const Eigen::VectorXd q = x.head(2), v = x.tail(2);
     const double u = get_input_port(0).Eval(context)[0];
     xdot->head(2) = v;

@@ -21,7 +21,7 @@ class KickedBall final : public poincare::LeafSystem {
         "floor", poincare::CrossingDirection::kFalling,
         [](const poincare::LeafContext& c) { return c.get_continuous_state()[0]; },
         [restitution, kick](poincare::LeafContext* c) {
-          Eigen::VectorXd& x = c->GetMutableContinuousState();
+          auto& x = c->GetMutableContinuousState();
           x[1] = -restitution * x[1] + kick;
         });
   }

@@ -86,7 +86,7 @@ class Ball final : public LeafSystem {
     DeclareGuard(
         "floor", direction, [](const LeafContext& c) { return c.get_continuous_state()[0]; },
         [restitution](LeafContext* c) {
-          Eigen::VectorXd& x = c->GetMutableContinuousState();
+          auto& x = c->GetMutableContinuousState();
           x[1] = -restitution * x[1];
         });
   }

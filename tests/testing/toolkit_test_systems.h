@@ -49,14 +49,14 @@ class Pendulum final : public LeafSystem, public testing::ProvidesStateJacobian 
   // E = (1/2) l^2 omega^2 + g l (1 - cos theta) [J per kg].
   static double Energy(const Context& context) {
     const auto& c = static_cast<const LeafContext&>(context);
-    const Eigen::VectorXd& x = c.get_continuous_state();
+    const auto& x = c.get_continuous_state();
     const double l = c.get_numeric_parameter(0)[0];
     return 0.5 * l * l * x[1] * x[1] + kGravity * l * (1.0 - std::cos(x[0]));
   }
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
-    const Eigen::VectorXd& x = c.get_continuous_state();
+    const auto& x = c.get_continuous_state();
     const double l = c.get_numeric_parameter(0)[0], b = c.get_numeric_parameter(1)[0];
     const double tau = get_input_port(0).Eval(c)[0];
     (*xdot)[0] = x[1];
@@ -114,7 +114,7 @@ class Ball final : public LeafSystem {
         "floor", CrossingDirection::kFalling,
         [](const LeafContext& c) { return c.get_continuous_state()[0]; },
         [reset](LeafContext* c) {
-          Eigen::VectorXd& x = c->GetMutableContinuousState();
+          auto& x = c->GetMutableContinuousState();
           if (reset == BallReset::kBackAcross) {
             x[0] = 1e-9;
             return;
@@ -162,7 +162,7 @@ class HopfOscillator final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
-    const Eigen::VectorXd& s = c.get_continuous_state();
+    const auto& s = c.get_continuous_state();
     const double mu = c.get_numeric_parameter(0)[0];
     const double a = mu * (1.0 - s.squaredNorm());
     (*xdot)[0] = a * s[0] - s[1];

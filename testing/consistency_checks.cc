@@ -949,6 +949,25 @@ std::string FirstDifference(const System& system, const RunRecord& a, const RunR
 
 }  // namespace
 
+namespace {
+// One simulation from a copy of `context`, its caching on or off.
+RunRecord RecordRun(const System& system, const Context& context, double duration_sec,
+                    const SimulatorOptions& options, bool caching) {
+  RunRecord record;
+  std::unique_ptr<Context> copy = context.Clone();
+  copy->set_caching_enabled(caching);
+  Simulator simulator(system, std::move(copy), options);
+  record.status = simulator.AdvanceTo(context.get_time() + duration_sec);
+  const Context& end = simulator.get_context();
+  record.time = end.get_time();
+  record.x = end.CopyContinuousStateVector();
+  for (int k = 0; k < end.num_leaf_contexts(); ++k)
+    record.discrete.push_back(end.get_leaf_context(k).get_discrete_state_groups());
+  record.events = simulator.get_event_log();
+  return record;
+}
+}  // namespace
+
 AssertionResult CheckSimulationDeterministic(const System& system, const Context& context,
                                              const DeterminismCheckOptions& options) {
   const char* function = "CheckSimulationDeterministic()";
@@ -961,21 +980,13 @@ AssertionResult CheckSimulationDeterministic(const System& system, const Context
   const std::string where = StrCat("system '", system.GetPathName(), "'");
   std::vector<RunRecord> runs;
   for (int r = 0; r < options.num_runs; ++r) {
-    RunRecord record;
     try {
-      Simulator simulator(system, context.Clone(), options.simulator);
-      record.status = simulator.AdvanceTo(context.get_time() + options.duration_sec);
-      const Context& end = simulator.get_context();
-      record.time = end.get_time();
-      record.x = end.CopyContinuousStateVector();
-      for (int k = 0; k < end.num_leaf_contexts(); ++k)
-        record.discrete.push_back(end.get_leaf_context(k).get_discrete_state_groups());
-      record.events = simulator.get_event_log();
+      runs.push_back(RecordRun(system, context, options.duration_sec, options.simulator,
+                               context.is_caching_enabled()));
     } catch (const std::exception& e) {
       return AssertionFailure() << function << ": run " << r + 1 << " of " << where
                                 << " threw: " << e.what();
     }
-    runs.push_back(std::move(record));
   }
   for (int r = 1; r < options.num_runs; ++r) {
     const std::string difference = FirstDifference(system, runs[0], runs[r]);
@@ -992,6 +1003,38 @@ AssertionResult CheckSimulationDeterministic(const System& system, const Context
                             << " agree bit for bit over " << N(options.duration_sec) << " s ("
                             << runs[0].events.size() << " events; "
                             << runs[0].status.FormatMessage() << ")";
+}
+
+AssertionResult CheckSameResultsWithoutCaching(const System& system, const Context& context,
+                                               const CachingCheckOptions& options) {
+  const char* function = "CheckSameResultsWithoutCaching()";
+  system.ValidateContext(context, function);
+  std::string why;
+  POINCARE_THROW_UNLESS(options.simulator.IsValid(&why), function, ": invalid options: ", why);
+  POINCARE_THROW_UNLESS(options.duration_sec >= 0.0, function,
+                        ": invalid options: need duration_sec >= 0; it is ",
+                        options.duration_sec, ".");
+  const std::string where = StrCat("system '", system.GetPathName(), "'");
+  RunRecord runs[2];
+  for (int r = 0; r < 2; ++r) {
+    try {
+      runs[r] = RecordRun(system, context, options.duration_sec, options.simulator, r == 0);
+    } catch (const std::exception& e) {
+      return AssertionFailure() << function << ": the run " << (r == 0 ? "with" : "without")
+                                << " caching of " << where << " threw: " << e.what();
+    }
+  }
+  const std::string difference = FirstDifference(system, runs[0], runs[1]);
+  if (!difference.empty())
+    return AssertionFailure()
+           << function << ": " << where << " with caching (A) and without (B) differs over "
+           << N(options.duration_sec) << " s: " << difference
+           << ". Some cached value is read stale: check that the prerequisites of every "
+              "output and cache entry include everything its calculation reads.";
+  return AssertionSuccess() << function << ": " << where
+                            << " agrees bit for bit with and without caching over "
+                            << N(options.duration_sec) << " s (" << runs[0].events.size()
+                            << " events; " << runs[0].status.FormatMessage() << ")";
 }
 
 // =======================================================================================

@@ -309,6 +309,28 @@ struct DeterminismCheckOptions {
 /// Cost: num_runs simulations over duration_sec.
 ::testing::AssertionResult CheckSimulationDeterministic(
     const System& system, const Context& context, const DeterminismCheckOptions& options = {});
+
+/// Options of CheckSameResultsWithoutCaching().
+struct CachingCheckOptions {
+  double duration_sec = 1.0;
+  SimulatorOptions simulator{};
+};
+
+/// Simulates from a copy of `context` with caching on and from another with caching off
+/// (Context::set_caching_enabled(false): every evaluation recomputes) and checks that
+/// they agree bit for bit, as CheckSimulationDeterministic() does. A difference means a
+/// cached value was read after something it depends on changed: a prerequisite missing
+/// from a declaration (an output, a cache entry, or an input it reads).
+///
+/// Failure, for example:
+///   CheckSameResultsWithoutCaching(): system 'lagged' with caching (A) and without (B)
+///   differs over 1 s: the final continuous state element 0 ('lagged/lag/x') is ... .
+///   Some cached value is read stale: check that the prerequisites of every output and
+///   cache entry include everything its calculation reads.
+/// Cost: two simulations over duration_sec, the second with every value recomputed.
+::testing::AssertionResult CheckSameResultsWithoutCaching(const System& system,
+                                                          const Context& context,
+                                                          const CachingCheckOptions& options = {});
 /// @}
 
 // ---------------------------------------------------------------------------------------

@@ -22,6 +22,9 @@ def hopper_rows(folder):
             ("poincare DOP853", load(folder, "hoppers_cpp_dop853.json"),
              "bottoms_poincare_dop853.csv", "poincare_cpu_sec", "poincare_steps",
              "poincare_derivative_evaluations"),
+            ("poincare DOP853, 8 guard samples a step", load(folder, "hoppers_cpp_dop853_8.json"),
+             "bottoms_poincare_dop853_8.csv", "poincare_cpu_sec", "poincare_steps",
+             "poincare_derivative_evaluations"),
             ("SciPy solve_ivp RK45 (rtol = atol = 1e-12)", load(folder, "hoppers_scipy.json"),
              "bottoms_scipy.csv", "scipy_cpu_sec", "steps", None),
             ("SciPy solve_ivp DOP853 (rtol 1e-12, atol 1e-14)", scipy_best,
@@ -43,8 +46,9 @@ def hopper_rows(folder):
 
 def limit_cycle_rows(folder):
     runs = [("poincare Dormand-Prince 5(4)", load(folder, "limit_cycle_cpp_dp5.json"), "poincare"),
-            ("poincare DOP853 (the default)", load(folder, "limit_cycle_cpp_dop853.json"),
-             "poincare"),
+            ("poincare DOP853", load(folder, "limit_cycle_cpp_dop853.json"), "poincare"),
+            ("poincare DOP853, 8 guard samples a step",
+             load(folder, "limit_cycle_cpp_dop853_8.json"), "poincare"),
             ("SciPy least_squares(lm), solve_ivp RK45", load(folder, "limit_cycle_scipy.json"),
              "scipy"),
             ("SciPy least_squares(lm), solve_ivp DOP853",

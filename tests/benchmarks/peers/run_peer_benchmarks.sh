@@ -91,10 +91,14 @@ echo "peers: integrators (hoppers with DP5 and DOP853, SciPy DOP853, the stiff D
     > "$out/hoppers_cpp_dp5.json"
 "$cpp" hoppers --repeats "$r_cpp" --scheme dop853 --events "$out/bottoms_poincare_dop853.csv" \
     > "$out/hoppers_cpp_dop853.json"
+"$cpp" hoppers --repeats "$r_cpp" --scheme dop853 --guard-samples 8 \
+    --events "$out/bottoms_poincare_dop853_8.csv" > "$out/hoppers_cpp_dop853_8.json"
 "$py" "$here/hoppers_scipy.py" simulate --repeats "$r_py" --method DOP853 --tolerance 1e-12 \
     --atol 1e-14 --events "$out/bottoms_scipy_dop853.csv" > "$out/hoppers_scipy_dop853.json"
 "$cpp" limit-cycle --repeats "$r_cpp" --scheme dp5 > "$out/limit_cycle_cpp_dp5.json"
 "$cpp" limit-cycle --repeats "$r_cpp" --scheme dop853 > "$out/limit_cycle_cpp_dop853.json"
+"$cpp" limit-cycle --repeats "$r_cpp" --scheme dop853 --guard-samples 8 \
+    > "$out/limit_cycle_cpp_dop853_8.json"
 "$py" "$here/hoppers_scipy.py" limit-cycle --repeats 1 --method DOP853 --tolerance 1e-12 \
     --atol 1e-14 > "$out/limit_cycle_scipy_dop853.json"
 "$cpp" dc-motor --repeats "$r_cpp" --scheme radau5 > "$out/dc_motor_cpp_radau5.json"

@@ -37,7 +37,10 @@
 ///    is never a crossing. A guard that becomes active on its far side waits until it has
 ///    first come back to its pre-crossing side, as at the start of a run. Re-arming: a
 ///    guard held or in its band (above) when it becomes inactive reads the constant and is
-///    armed again; when it becomes active it starts afresh.
+///    armed again; when it becomes active it starts afresh. As with crossings, a condition
+///    that turns off and on again between two samples is not seen (a crossing made while it
+///    was off then counts, located where it turned on): bound the sampling interval below
+///    the shortest time the condition can stay false.
 
 #include <functional>
 #include <limits>

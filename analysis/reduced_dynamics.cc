@@ -70,7 +70,7 @@ bool AccumulateIntegrals(const ReducedDynamics& dynamics, double theta0,
   IntegratorOptions integrator_options;
   integrator_options.relative_tolerance = options.relative_tolerance;
   integrator_options.absolute_tolerance = options.absolute_tolerance;
-  auto integrator = Integrator::Make(IntegrationScheme::kDormandPrince, f, integrator_options);
+  auto integrator = Integrator::Make(options.scheme, f, integrator_options);
   integrator->Reset(0.0, Eigen::Vector2d::Zero());
   for (std::size_t k = 0; k < targets.size(); ++k) {
     const double tau_target = sign * (targets[k] - theta0);

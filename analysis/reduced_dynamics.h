@@ -63,11 +63,14 @@ struct ReducedCoefficients {
 
 /// Tolerances of the quadrature in ReducedDynamics::CalcPsi() and CalcIntegralOfMotion().
 struct QuadratureOptions {
-  /// The integrals are accumulated along theta by the adaptive Dormand-Prince 5(4) rule with
-  /// these tolerances on (A, J), A = int 2 beta/alpha, J = int e^A 2 gamma/alpha (see
+  /// The integrals are accumulated along theta by an adaptive rule (`scheme`) with these
+  /// tolerances on (A, J), A = int 2 beta/alpha, J = int e^A 2 gamma/alpha (see
   /// ReducedDynamics::CalcIntegralOfMotion()).
   double relative_tolerance = 1e-13;
   double absolute_tolerance = 1e-13;
+  /// Dormand-Prince 5(4) by default; kDormandPrince853 takes fewer steps at these
+  /// tolerances.
+  IntegrationScheme scheme = IntegrationScheme::kDormandPrince;
 };
 
 /// The motion on the constraint at one (theta, theta'): what a controller that keeps the

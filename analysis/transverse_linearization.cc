@@ -211,6 +211,7 @@ void TransverseLinearization::ComputeArc(int j, const Eigen::Vector2d& start) {
   system.SetThetaAndThetaDot(context.get(), start[0], start[1]);
   SimulatorOptions sim_options;
   sim_options.integrator = options_.integrator;
+  sim_options.scheme = options_.scheme;
   sim_options.record_events = false;
   Simulator simulator(system, std::move(context), sim_options);
   if (p.switching_function) {
@@ -257,7 +258,7 @@ void TransverseLinearization::ComputeArc(int j, const Eigen::Vector2d& start) {
     (*x_dot)[0] = x[1];
     (*x_dot)[1] = p.dynamics.CalcThetaDDot(x[0], x[1]);
   };
-  auto integrator = Integrator::Make(IntegrationScheme::kDormandPrince, f, options_.integrator);
+  auto integrator = Integrator::Make(options_.scheme, f, options_.integrator);
   integrator->Reset(0.0, start);
   arc.theta[0] = start[0];
   arc.theta_dot[0] = start[1];
@@ -308,7 +309,7 @@ void TransverseLinearization::ComputeTable(int j) {
       y_dot->resize(1);
       (*y_dot)[0] = sign * slope(theta_s + sign * s, y[0]);
     };
-    auto integrator = Integrator::Make(IntegrationScheme::kDormandPrince, f, options_.integrator);
+    auto integrator = Integrator::Make(options_.scheme, f, options_.integrator);
     integrator->Reset(0.0, Eigen::VectorXd::Constant(1, arc.start[1] * arc.start[1]));
     Eigen::VectorXd y;
     bool ok = true;
@@ -614,7 +615,7 @@ bool TransverseLinearization::IntegrateAlongArc(int phase, double t_from, double
     ++next;
   }
   if (total > 0.0) {
-    auto integrator = Integrator::Make(IntegrationScheme::kDormandPrince, F, integrator_options);
+    auto integrator = Integrator::Make(options_.scheme, F, integrator_options);
     integrator->Reset(0.0, w);
     Eigen::VectorXd x;
     while (ok && integrator->time() < total) {

@@ -142,6 +142,9 @@ struct TransversePhase {
 struct TransverseLinearizationOptions {
   /// The integrator's tolerances for the nominal arcs and every integration along them.
   IntegratorOptions integrator{.relative_tolerance = 1e-12, .absolute_tolerance = 1e-12};
+  /// The integration scheme of those integrations (and of IntegrateAlongArc()); an
+  /// explicit one: kDormandPrince853 takes fewer, longer steps at these tolerances.
+  IntegrationScheme scheme = IntegrationScheme::kDormandPrince;
   /// An arc that has not met its switching surface (or returned) after this long [s] is an
   /// error.
   double max_arc_duration_sec = 100.0;
@@ -304,6 +307,7 @@ class TransverseLinearization {
   /// that the nominal is as exact as the integrator (it starts from the arc's stored start
   /// or end when t_from is 0 or the duration, else from the sample table). Calls `observe`
   /// at each of `observe_times` (in the direction of integration, within the interval).
+  /// The scheme is the options' (TransverseLinearizationOptions::scheme).
   /// @param[out] z_end z at t_to.
   /// @returns false, with the reason in `message`, if the integration fails.
   bool IntegrateAlongArc(int phase, double t_from, double t_to, const Eigen::VectorXd& z_from,

@@ -28,8 +28,8 @@
 ///  - A guard without a reset is a witness: it is detected, logged and can stop a run (a
 ///    Poincaré section), but changes nothing.
 ///  - Sampling: at the integrator's steps and interior points, or every
-///    GuardOptions::max_sampling_interval_sec; a crossing and re-crossing between two
-///    samples is not seen.
+///    GuardOptions::max_sampling_interval_sec (SimulatorOptions::max_guard_sample_spacing_sec
+///    for every guard); a crossing and re-crossing between two samples is not seen.
 ///  - Activity (GuardOptions::active_when): a guard can fire only where its condition holds.
 ///    The simulator does not evaluate an inactive guard; it reads as a constant on its
 ///    pre-crossing side (+1 for kFalling and kBoth, -1 for kRising), and a crossing counts
@@ -41,6 +41,13 @@
 ///    that turns off and on again between two samples is not seen (a crossing made while it
 ///    was off then counts, located where it turned on): bound the sampling interval below
 ///    the shortest time the condition can stay false.
+///  - Shared values: a guard declared on an input (LeafSystem::DeclareInputGuard()) that is
+///    fed, through any diagram boundaries, by an output carrying another guard's value
+///    (LeafSystem::DeclareGuardOutputPort()) has that guard's value everywhere; if it has no
+///    activity condition of its own, the Simulator evaluates the source guard once and gives
+///    both the value (a phase estimator's section guard on a hopper's bottom). Each keeps
+///    its own direction, reset, arming, event records and name: only the evaluation is
+///    shared, and every result is what evaluating both would give.
 
 #include <functional>
 #include <limits>
@@ -101,6 +108,8 @@ class Guard {
   const LeafSystem& get_system() const { return *system_; }
   int get_index() const { return index_; }
   bool has_reset() const { return static_cast<bool>(reset_); }
+  /// The input port whose value this guard is (LeafSystem::DeclareInputGuard()), or -1.
+  int get_value_input_port() const { return value_input_port_; }
   const GuardOptions& get_options() const { return options_; }
 
   /// Evaluates g in `context` (a context of this guard's system); where the guard is
@@ -139,6 +148,7 @@ class Guard {
   Function function_;
   Reset reset_;
   GuardOptions options_;
+  int value_input_port_ = -1;
 };
 
 }  // namespace poincare

@@ -14,9 +14,9 @@
 /// - kDormandPrince853 for smooth, non-stiff dynamics at tight tolerances (1e-9 and
 ///   below, what limit cycles need): about 8x fewer steps and 4x fewer derivatives than
 ///   Dormand-Prince 5(4) at 1e-12 on the coupled hoppers, 4.5x less CPU time. Its steps are
-///   long: raise SimulatorOptions::guard_samples_per_step (8 rather than 2) so that a guard
-///   crossed and re-crossed within one step stays visible. Not yet the limit-cycle tools'
-///   default: two walkers' tests depend on the step sequence (docs/performance.md).
+///   long: raise SimulatorOptions::guard_samples_per_step (8 rather than 2) or bound the
+///   spacing (max_guard_sample_spacing_sec) so that a guard crossed and re-crossed within one
+///   step stays visible. Not yet the limit-cycle tools' default (docs/performance.md).
 /// - kDormandPrince for loose tolerances (1e-6 and above), where its cheaper steps win,
 ///   and for the simulator's own default (the seeds' results are computed with it).
 /// - kRadau5 when the dynamics are stiff: fast decaying modes (an electrical time constant,

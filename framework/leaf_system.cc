@@ -180,6 +180,41 @@ const Guard& LeafSystem::DeclareGuard(std::string name, CrossingDirection direct
   return *guards_.back();
 }
 
+const Guard& LeafSystem::DeclareInputGuard(std::string name, CrossingDirection direction,
+                                           int input_port, Guard::Reset reset,
+                                           GuardOptions options) {
+  POINCARE_THROW_UNLESS(input_port >= 0 && input_port < num_input_ports() &&
+                            get_input_port(input_port).get_data_type() == PortDataType::kVector &&
+                            get_input_port(input_port).size() == 1,
+                        "LeafSystem::DeclareInputGuard(): guard '", name, "' of system '",
+                        GetPathName(), "' reads input port ", input_port,
+                        ", which must be a vector input of size 1 (the system has ",
+                        num_input_ports(), " input ports).");
+  const InputPort* port = &get_input_port(input_port);
+  const Guard& guard = DeclareGuard(
+      std::move(name), direction, [port](const LeafContext& c) { return port->Eval(c)[0]; },
+      std::move(reset), std::move(options));
+  guards_.back()->value_input_port_ = input_port;
+  return guard;
+}
+
+OutputPort& LeafSystem::DeclareGuardOutputPort(std::string name, const Guard& guard,
+                                               Prerequisites prerequisites,
+                                               std::vector<std::string> element_names) {
+  POINCARE_THROW_UNLESS(&guard.get_system() == this, "LeafSystem::DeclareGuardOutputPort(): "
+                        "output port '", name, "' of system '", GetPathName(), "' would carry ",
+                        guard.GetDescription(), ", which belongs to another system.");
+  const Guard* g = &guard;
+  OutputPort& port = DeclareVectorOutputPort(
+      std::move(name), 1,
+      [g](const LeafContext& c, Eigen::VectorXd* y) {
+        (*y)[0] = g->IsActive(c) ? g->EvaluateFunction(c) : g->inactive_value();
+      },
+      std::move(prerequisites), std::move(element_names));
+  port.guard_value_ = g;
+  return port;
+}
+
 void LeafSystem::DeclarePeriodicDiscreteUpdate(double period_sec, double offset_sec,
                                                decltype(PeriodicDiscreteUpdate::update) update) {
   CheckNotFinalized("DeclarePeriodicDiscreteUpdate()");

@@ -205,6 +205,21 @@ class LeafSystem : public System {
   const Guard& DeclareGuard(std::string name, CrossingDirection direction,
                             Guard::Function function, Guard::Reset reset = {},
                             GuardOptions options = {});
+  /// Declares a guard whose function is the value of `input_port` (a vector input of size
+  /// 1): a section read from another system. If that input is fed by a guard's output port
+  /// (DeclareGuardOutputPort()) and this guard has no activity condition, the Simulator
+  /// evaluates the source guard once and gives both its value (guard.h, "Shared values").
+  /// @throws std::exception if the port is not a vector input of size 1.
+  const Guard& DeclareInputGuard(std::string name, CrossingDirection direction, int input_port,
+                                 Guard::Reset reset = {}, GuardOptions options = {});
+  /// Declares an output of size 1 that carries `guard`'s value (Guard::Evaluate(): g where
+  /// the guard is active, its pre-crossing constant elsewhere), so that systems downstream
+  /// can declare guards on it (DeclareInputGuard()). `prerequisites`: what the guard's
+  /// function and activity condition read.
+  /// @throws std::exception if `guard` is not a guard of this system.
+  OutputPort& DeclareGuardOutputPort(std::string name, const Guard& guard,
+                                     Prerequisites prerequisites = Prerequisites::All(),
+                                     std::vector<std::string> element_names = {});
   /// Declares a periodic discrete update at t = offset + k * period [s].
   void DeclarePeriodicDiscreteUpdate(double period_sec, double offset_sec,
                                      decltype(PeriodicDiscreteUpdate::update) update);

@@ -20,6 +20,8 @@ namespace poincare {
 
 class System;
 class Context;
+class Guard;
+class LeafSystem;
 
 /// Whether a port carries a numeric vector or an arbitrary C++ value.
 enum class PortDataType { kVector, kAbstract };
@@ -112,6 +114,15 @@ class OutputPort final : public PortBase {
     return EvalAbstract(context).get_value<T>();
   }
   const AbstractValue& EvalAbstract(const Context& context) const;
+
+  /// The guard whose value this port carries (LeafSystem::DeclareGuardOutputPort()), or
+  /// null. A guard declared on an input fed by such a port (LeafSystem::DeclareInputGuard())
+  /// has the same value wherever it is evaluated: the Simulator evaluates the two once.
+  const Guard* get_guard_value() const { return guard_value_; }
+
+ private:
+  friend class LeafSystem;
+  const Guard* guard_value_ = nullptr;
 };
 
 }  // namespace poincare

@@ -41,6 +41,10 @@ bool SimulatorOptions::IsValid(std::string* why) const {
   if (guard_samples_per_step < 0)
     return fail(internal::StrCat("SimulatorOptions::guard_samples_per_step must be >= 0; it is ",
                                  guard_samples_per_step, "."));
+  if (!(max_guard_sample_spacing_sec > 0.0))
+    return fail(internal::StrCat("SimulatorOptions::max_guard_sample_spacing_sec must be > 0 "
+                                 "(infinity for no bound); it is ", max_guard_sample_spacing_sec,
+                                 "."));
   if (!(guard_rearm_band >= 0.0))
     return fail(internal::StrCat("SimulatorOptions::guard_rearm_band must be >= 0; it is ",
                                  guard_rearm_band, "."));
@@ -62,6 +66,21 @@ bool SimulatorOptions::IsValid(std::string* why) const {
         integrator.relative_tolerance + integrator.absolute_tolerance > 0))
     return fail("SimulatorOptions::integrator tolerances must be >= 0 and not both zero.");
   return true;
+}
+
+// Inline: it runs for every slot that can fire at every sample (only this file calls it).
+inline bool Simulator::IsTriggered(int k, double before, double after) const {
+  const bool falling = before > 0.0 && after <= 0.0;
+  const bool rising = before < 0.0 && after >= 0.0;
+  switch (slots_[k].direction) {
+    case CrossingDirection::kRising:
+      return rising;
+    case CrossingDirection::kFalling:
+      return falling;
+    case CrossingDirection::kBoth:
+      return rising || falling;
+  }
+  return false;
 }
 
 Simulator::Simulator(const System& system, SimulatorOptions options)
@@ -110,6 +129,50 @@ void Simulator::BuildSlots() {
       updates_.push_back({k, u, 0, 0.0});
   }
   num_system_slots_ = static_cast<int>(slots_.size());
+  std::vector<int> source(num_system_slots_);
+  for (int k = 0; k < num_system_slots_; ++k) source[k] = FindSharedValueSlot(k);
+  for (int k = 0; k < num_system_slots_; ++k) {
+    // Follow a chain (an input guard whose value is carried on to another input guard) to
+    // the guard that is evaluated; a loop has none, and its guards are evaluated each.
+    int j = source[k];
+    for (int n = 0; j >= 0 && source[j] >= 0 && n < num_system_slots_; ++n) j = source[j];
+    if (j < 0 || source[j] >= 0) continue;
+    slots_[k].value_of = j;
+    shared_slots_.push_back(k);
+  }
+}
+
+int Simulator::FindSharedValueSlot(int k) const {
+  const Guard& guard = *slots_[k].guard;
+  // An activity condition of its own would make its value differ where it is inactive.
+  if (guard.get_value_input_port() < 0 || guard.has_activity_condition()) return -1;
+  // Up through the diagrams' inputs to the output that feeds the input, then down through
+  // exported outputs to a leaf's port; an input fixed in a context, or fed from outside
+  // the simulated system, shares nothing.
+  const System* system = &guard.get_system();
+  int port = guard.get_value_input_port();
+  for (;;) {
+    const Diagram* parent = system->get_parent();
+    if (system == system_ || parent == nullptr) return -1;
+    const Diagram::InputSource& source =
+        parent->get_input_source(system->get_index_in_parent(), port);
+    port = source.port;
+    if (!source.from_diagram_input) {
+      if (source.subsystem < 0) return -1;  // not connected
+      system = &parent->get_subsystem(source.subsystem);
+      break;
+    }
+    system = parent;
+  }
+  while (const auto* diagram = dynamic_cast<const Diagram*>(system)) {
+    const Diagram::PortLocator& source = diagram->get_exported_output_source(port);
+    system = &diagram->get_subsystem(source.subsystem);
+    port = source.port;
+  }
+  const Guard* source_guard = system->get_output_port(port).get_guard_value();
+  for (int j = 0; j < num_system_slots_ && source_guard != nullptr; ++j)
+    if (slots_[j].guard == source_guard) return j;
+  return -1;
 }
 
 int Simulator::AddWitness(std::string name, CrossingDirection direction,
@@ -242,6 +305,18 @@ double Simulator::EvaluateSlot(int k) {
     ++stats_.guard_evaluations;
     return slot.witness(*context_);
   }
+  if (slot.value_of >= 0) {
+    // The source guard's value, as its own sample would read it (its slot is not
+    // touched: this may be a trial point of this slot's isolation).
+    const GuardSlot& source = slots_[slot.value_of];
+    const LeafContext& leaf = context_->get_leaf_context(source.leaf);
+    evaluating_slot_ = slot.value_of;
+    const bool active =
+        source.activity == Activity::kPerSample ? source.guard->IsActive(leaf) : source.active;
+    if (!active) return source.inactive_value;
+    ++stats_.guard_evaluations;
+    return source.guard->EvaluateFunction(leaf);
+  }
   const LeafContext& leaf = context_->get_leaf_context(slot.leaf);
   if (slot.activity == Activity::kPerSample) slot.active = slot.guard->IsActive(leaf);
   if (!slot.active) return slot.inactive_value;
@@ -258,9 +333,28 @@ bool Simulator::EvaluateBaseline() {
       slot.active = slot.guard->IsActive(context_->get_leaf_context(slot.leaf));
     }
   }
+  UpdateSampledSlots();
   const bool finite = EvaluateAllSlots(&g_prev_);
   MarkBaseline();
   return finite;
+}
+
+void Simulator::UpdateSampledSlots() {
+  sampled_slots_.clear();
+  constant_slots_.clear();
+  per_sample_activity_slots_.clear();
+  for (int k = 0; k < static_cast<int>(slots_.size()); ++k) {
+    const GuardSlot& slot = slots_[k];
+    if (slot.activity == Activity::kPerSample) per_sample_activity_slots_.push_back(k);
+    if (slot.value_of >= 0) continue;
+    if (slot.activity == Activity::kAtEvents && !slot.active) {
+      constant_slots_.push_back(k);
+    } else {
+      sampled_slots_.push_back(k);
+    }
+  }
+  firing_candidates_ = sampled_slots_;
+  firing_candidates_.insert(firing_candidates_.end(), shared_slots_.begin(), shared_slots_.end());
 }
 
 void Simulator::MarkBaseline() {
@@ -271,11 +365,13 @@ void Simulator::MarkBaseline() {
 bool Simulator::EvaluateAllSlots(Eigen::VectorXd* values) {
   values->resize(static_cast<int>(slots_.size()));
   double zero_if_finite = 0.0;  // g - g is 0 for a finite g and NaN otherwise
-  for (int k = 0; k < static_cast<int>(slots_.size()); ++k) {
+  for (int k : sampled_slots_) {
     const double g = EvaluateSlot(k);
     zero_if_finite += g - g;
     (*values)[k] = g;
   }
+  for (int k : constant_slots_) (*values)[k] = slots_[k].inactive_value;
+  for (int k : shared_slots_) (*values)[k] = (*values)[slots_[k].value_of];
   return zero_if_finite == 0.0;
 }
 
@@ -332,20 +428,6 @@ std::optional<SimulatorStatus> Simulator::CheckGuardValues(const Eigen::VectorXd
   return std::nullopt;
 }
 
-
-bool Simulator::IsTriggered(int k, double before, double after) const {
-  const bool falling = before > 0.0 && after <= 0.0;
-  const bool rising = before < 0.0 && after >= 0.0;
-  switch (slots_[k].direction) {
-    case CrossingDirection::kRising:
-      return rising;
-    case CrossingDirection::kFalling:
-      return falling;
-    case CrossingDirection::kBoth:
-      return rising || falling;
-  }
-  return false;
-}
 
 void Simulator::SetContextToDense(double t) {
   integrator_->Interpolate(t, &x_work_);
@@ -472,6 +554,7 @@ void Simulator::RunPerStepUpdates() {
   // An update may change the discrete or abstract state that an activity condition reads:
   // a guard that became active starts from its value now (becoming active is no crossing).
   if (!ran || num_activity_slots_ == 0) return;
+  bool changed = false;
   for (int k = 0; k < static_cast<int>(slots_.size()); ++k) {
     GuardSlot& slot = slots_[k];
     if (slot.activity != Activity::kAtEvents) continue;
@@ -480,8 +563,10 @@ void Simulator::RunPerStepUpdates() {
     if (active == slot.active) continue;
     slot.active = slot.active_before = active;
     g_prev_[k] = active ? EvaluateSlot(k) : slot.inactive_value;
+    changed = true;
   }
   evaluating_slot_ = -1;
+  if (changed) UpdateSampledSlots();
 }
 
 void Simulator::SampleLogs(double t) {
@@ -938,6 +1023,7 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
   if (withheld_reset_slot_ >= 0) ApplyWithheldReset();
   const int num_slots = static_cast<int>(slots_.size());
   const int samples = options_.guard_samples_per_step;
+  const double spacing = std::min(min_sampling_interval_, options_.max_guard_sample_spacing_sec);
   long long steps_this_call = 0;
   if (log_state_ || !port_logs_.empty()) {
     if (options_.log_period_sec <= 0.0 || next_log_time_ <= context_->get_time()) {
@@ -983,12 +1069,15 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
     // Scan the step for crossings: at guard_samples_per_step interior points and the step
     // end, or more densely where a guard bounds its sampling interval.
     int intervals = samples + 1;
-    if (min_sampling_interval_ < t1 - t0)
-      intervals = std::max<long long>(
-          intervals, static_cast<long long>(std::ceil((t1 - t0) / min_sampling_interval_)));
+    if (spacing < t1 - t0)
+      intervals = std::max<long long>(intervals,
+                                      static_cast<long long>(std::ceil((t1 - t0) / spacing)));
     bool triggered = false;
     double a = t0, b = t1;
-    Eigen::VectorXd g_a = g_prev_;
+    // The samples move through g_a_ (the one a crossing would start from) and g_work_
+    // (the latest) by swapping, as every sample writes every slot's value; g_prev_ gets the
+    // last one at the end of the step (an event makes a new baseline in it instead).
+    g_a_ = g_prev_;
     for (int m = 1; m <= intervals && num_slots > 0; ++m) {
       const double s = m == intervals ? t1 : t0 + (t1 - t0) * m / intervals;
       if (m == intervals) {
@@ -1000,8 +1089,12 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
       if (!EvaluateAllSlots(&g_work_))
         return Finish(*CheckGuardValues(
             g_work_, m == 1 ? t0 : t0 + (t1 - t0) * (m - 1) / intervals));
-      for (int k = 0; k < num_slots && !triggered; ++k)
-        triggered = CanFire(k, g_a[k], g_work_[k]);
+      // Only the slots evaluated or sharing a value can fire: the others are inactive.
+      for (int k : firing_candidates_)
+        if (CanFire(k, g_a_[k], g_work_[k])) {
+          triggered = true;
+          break;
+        }
       if (triggered) {
         a = m == 1 ? t0 : t0 + (t1 - t0) * (m - 1) / intervals;
         b = s;
@@ -1013,8 +1106,9 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
             UpdateArming(k, s, g_work_[k]);
         CountWaitingSlots();
       }
-      g_a = g_work_;
-      MarkBaseline();
+      g_a_.swap(g_work_);
+      // Within a step only the conditions read at every sample change.
+      for (int k : per_sample_activity_slots_) slots_[k].active_before = slots_[k].active;
     }
 
     if (!triggered) {
@@ -1022,7 +1116,7 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
         context_->SetTime(t1);
         context_->SetContinuousStateVector(integrator_->state());
       }
-      g_prev_ = g_work_;
+      g_prev_.swap(g_a_);  // the step end's sample
       if (!integrator_->state().allFinite())
         return Finish(MakeNonFiniteStatus("the state became non-finite"));
       RunPerStepUpdates();
@@ -1035,7 +1129,7 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
       }
       continue;
     }
-    if (auto stop = FireEarliestGroup(t0, a, b, g_a, g_work_)) return Finish(*stop);
+    if (auto stop = FireEarliestGroup(t0, a, b, g_a_, g_work_)) return Finish(*stop);
   }
 }
 

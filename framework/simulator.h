@@ -8,8 +8,10 @@
 ///     pre-update context, then written), and restarts the integrator;
 ///  2. takes one integration step, never past the next update time or the end time;
 ///  3. evaluates every guard at the step end and at guard_samples_per_step interior points
-///     of the dense output, so that a crossing and re-crossing inside one step is seen if
-///     a sample falls between them (or limit the step with max_step_sec);
+///     of the dense output, and more densely where a step is longer than a bound on the
+///     sample spacing (max_guard_sample_spacing_sec, or a guard's own
+///     GuardOptions::max_sampling_interval_sec), so that a crossing and re-crossing inside
+///     one step is seen if a sample falls between them;
 ///  4. if guards crossed, isolates each crossing in its bracket with the Illinois method to
 ///     within event_time_tolerance_sec (or to the resolution of t, if coarser), forms the
 ///     earliest group of simultaneous crossings at t* (see guard.h), fires the group in
@@ -66,8 +68,17 @@ struct SimulatorOptions {
   IntegratorOptions integrator{};
   /// The width [s] of the final bracket around each crossing time.
   double event_time_tolerance_sec = 1e-12;
-  /// Interior points of each step at which guards are sampled (besides the step end).
+  /// Interior points of each step at which guards are sampled (besides the step end),
+  /// evenly spaced. The spacing grows with the step: a higher-order scheme's longer steps
+  /// (kDormandPrince853's are about 8 times Dormand-Prince 5(4)'s at 1e-12) need more
+  /// samples, or a bound on the spacing (below), to see the same crossing pairs.
   int guard_samples_per_step = 2;
+  /// The longest time [s] between two guard samples, for every guard, whatever the step
+  /// (GuardOptions::max_sampling_interval_sec bounds it for one guard): a step longer than
+  /// that is sampled at evenly spaced points no farther apart. Set it below the shortest
+  /// time any guard can spend on one side of its surface. Infinity (the default): the
+  /// samples of guard_samples_per_step only.
+  double max_guard_sample_spacing_sec = std::numeric_limits<double>::infinity();
   /// After its reset, a guard left on its pre-crossing side with |g| <= guard_rearm_band
   /// (in the guard's units) is disarmed until |g| exceeds the band.
   double guard_rearm_band = 1e-10;
@@ -202,6 +213,7 @@ class Simulator {
     bool active = true;          // at the latest evaluation
     bool active_before = true;   // at the sample a crossing would start from
     double inactive_value = 1.0;  // what an inactive guard reads as (guard.h)
+    int value_of = -1;  // the slot whose value this one is (guard.h, "Shared values")
   };
   // One isolated crossing: its bracket's far end and width.
   struct Crossing {
@@ -223,6 +235,9 @@ class Simulator {
   };
 
   void BuildSlots();
+  // The slot whose value slot k's guard shares (an input guard fed by a guard's output
+  // port), or -1.
+  int FindSharedValueSlot(int k) const;
   double EvaluateSlot(int k);
   SimulatorStatus AdvanceToWithoutContext(double t_final_sec);
   // Returns false if a value is not finite (then CheckGuardValues() says which).
@@ -232,6 +247,9 @@ class Simulator {
   bool EvaluateBaseline();
   // The latest sample becomes the one crossings start from (its activity included).
   void MarkBaseline();
+  // Sorts the slots for sampling by their activity now: evaluated, constant (inactive,
+  // read only at events) or sharing another's value.
+  void UpdateSampledSlots();
   // A crossing of slot k from `before` (the baseline) to `after` (the latest sample) that
   // can fire: armed, active at both samples, and crossed in its direction.
   bool CanFire(int k, double before, double after) const {
@@ -278,8 +296,15 @@ class Simulator {
   int num_activity_slots_ = 0;  // slots with an activity condition
   int evaluating_slot_ = -1;  // the guard being evaluated, for an exception's message  // slots held, in the band, or to watch for a pass
   int num_system_slots_ = 0;
+  std::vector<int> shared_slots_;  // slots that take another slot's value (value_of)
+  // By UpdateSampledSlots(): the slots a sample evaluates; those reading as their inactive
+  // constant until the next event; those whose condition is read at every sample; and the
+  // slots that can fire within a step (evaluated or shared).
+  std::vector<int> sampled_slots_, constant_slots_, per_sample_activity_slots_;
+  std::vector<int> firing_candidates_;
   std::vector<UpdateSlot> updates_;
   Eigen::VectorXd g_prev_, g_work_;
+  Eigen::VectorXd g_a_;  // the sample a crossing in the current step would start from
   Eigen::VectorXd x_work_;
   // Stop conditions.
   int stop_slot_ = -1;

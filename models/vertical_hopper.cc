@@ -68,17 +68,6 @@ VerticalHopper::VerticalHopper(const Params& params) : params_(params) {
                      },
                      Prerequisites::Of({Source::kDiscreteState, Source::kParameters}), {"period"})
                      .get_index();
-  auto bottom_function = [](const LeafContext& c) { return c.get_continuous_state()[1]; };
-  section_port_ = DeclareVectorOutputPort(
-                      "section", 1,
-                      [](const LeafContext& c, Eigen::VectorXd* y) {
-                        (*y)[0] = c.get_discrete_state(0)[0] == kCompression
-                                      ? c.get_continuous_state()[1]
-                                      : -1.0;
-                      },
-                      state_and_mode, {"section"})
-                      .get_index();
-
   DeclareMode("flight", [this](const LeafContext& c, Eigen::VectorXd* xdot) {
     (*xdot)[0] = c.get_continuous_state()[1];
     (*xdot)[1] = -c.get_numeric_parameter(gravity_param_)[0];
@@ -99,9 +88,15 @@ VerticalHopper::VerticalHopper(const Params& params) : params_(params) {
   });
   auto height = [](const LeafContext& c) { return c.get_continuous_state()[0]; };
   DeclareTransition("touchdown", "flight", "compression", CrossingDirection::kFalling, height);
-  DeclareTransition("bottom", "compression", "decompression", CrossingDirection::kRising,
-                    bottom_function, [this](LeafContext* c) { ApplyBottomReset(c); });
+  const Transition& bottom = DeclareTransition(
+      "bottom", "compression", "decompression", CrossingDirection::kRising,
+      [](const LeafContext& c) { return c.get_continuous_state()[1]; },
+      [this](LeafContext* c) { ApplyBottomReset(c); });
   DeclareTransition("liftoff", "decompression", "flight", CrossingDirection::kRising, height);
+  // The section is the bottom guard's value (x' in compression, -1 elsewhere), so that a
+  // phase estimator's guard on it is evaluated with the bottom guard, once.
+  section_port_ =
+      DeclareGuardOutputPort("section", *bottom.guard, state_and_mode, {"section"}).get_index();
   set_default_state(default_state_);
 }
 

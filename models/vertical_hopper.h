@@ -50,9 +50,10 @@ namespace poincare::models {
 ///     set_point k [m], the k read at that bottom).
 ///   - `period` (1) [s]: s_k(x_b) = t_d + t_f + t_c, the closed-form duration of the cycle in
 ///     progress (bottom to next bottom), from the cycle record and the parameters.
-///   - `section` (1) [m/s]: the bottom guard's function, x' in compression and -1 in the
-///     other modes; its rising zero crossings are the bottoms (the section
-///     Sigma = {x < 0, x' = 0} of section 3.1). For a PhaseEstimator.
+///   - `section` (1) [m/s]: the bottom guard's value (LeafSystem::DeclareGuardOutputPort()),
+///     x' in compression and -1 in the other modes; its rising zero crossings are the
+///     bottoms (the section Sigma = {x < 0, x' = 0} of section 3.1). For a PhaseEstimator,
+///     whose guard on it the Simulator evaluates with the bottom guard, once.
 ///   No output depends directly on the input.
 /// - State: continuous (x, x'); discrete group 0 the mode (HybridSystem); discrete group 1
 ///   the cycle record (x_b, t_b, tau, k) as on the `cycle` port. A state that did not start

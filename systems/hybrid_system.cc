@@ -147,7 +147,12 @@ const HybridSystem::Transition& HybridSystem::DeclareTransition(
 }
 
 void HybridSystem::DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const {
-  const int mode = ReadMode(context, "HybridSystem::CalcTimeDerivatives()");
+  // The mode read inline (this runs for every derivative); a value that is not a mode
+  // index goes through ReadMode() for its message.
+  const double value = context.get_discrete_state(0)[0];
+  const bool in_range = value >= 0.0 && value < static_cast<double>(modes_.size());
+  int mode = in_range ? static_cast<int>(value) : -1;
+  if (!in_range || value != mode) mode = ReadMode(context, "HybridSystem::CalcTimeDerivatives()");
   const ModeFlow& flow = modes_[mode].flow;
   if (flow) {
     flow(context, xdot);

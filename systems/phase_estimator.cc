@@ -40,9 +40,8 @@ PhaseEstimator::PhaseEstimator(const Params& params) : params_(params) {
         *y = CalcPhase(c.get_time() - d[0], s);
       },
       prerequisites, {"phase", "phase_velocity"});
-  DeclareGuard(
-      "section", params.direction,
-      [this](const LeafContext& c) { return get_input_port(0).Eval(c)[0]; },
+  DeclareInputGuard(
+      "section", params.direction, 0,
       [](LeafContext* c) {
         Eigen::VectorXd& d = c->GetMutableDiscreteState(0);
         const double t = c->get_time();

@@ -50,7 +50,9 @@ namespace poincare {
 ///   crossing the plant came from (it may be negative); VerticalHopper::ReconstructCycle()
 ///   gives it for a hopper.
 /// - Parameters: none.
-/// - Guards: `section`, sigma crossing 0 in `direction`; reset: measured_period <- t - t_c,
+/// - Guards: `section`, sigma crossing 0 in `direction` (an input guard,
+///   LeafSystem::DeclareInputGuard(): fed by a guard's output port, such as the hopper's
+///   `section`, it is evaluated with that guard, once); reset: measured_period <- t - t_c,
 ///   t_c <- t, num_crossings += 1.
 class PhaseEstimator final : public LeafSystem {
  public:

@@ -242,7 +242,7 @@ void ReducedDynamicsSystem::SetThetaAndThetaDot(Context* context, double theta,
 }
 
 void ReducedDynamicsSystem::DoCalcTimeDerivatives(const LeafContext& context,
-                                                  Eigen::VectorXd* derivatives) const {
+                                                  DerivativeOutput* derivatives) const {
   const auto& x = context.get_continuous_state();
   (*derivatives)[0] = x[1];
   (*derivatives)[1] = dynamics_->CalcThetaDDot(x[0], x[1]);

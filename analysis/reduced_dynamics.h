@@ -196,7 +196,7 @@ class ReducedDynamicsSystem final : public LeafSystem {
   void SetThetaAndThetaDot(Context* context, double theta, double theta_dot) const;
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* derivatives) const final;
+  void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* derivatives) const final;
 
   const ReducedDynamics* dynamics_;
 };

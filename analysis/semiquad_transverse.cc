@@ -210,7 +210,7 @@ void SemiQuadTransversePlant::SetState(Context* context, int mode, const Eigen::
 }
 
 void SemiQuadTransversePlant::DoCalcTimeDerivatives(const LeafContext& context,
-                                                    Eigen::VectorXd* derivatives) const {
+                                                    DerivativeOutput* derivatives) const {
   const auto& x = context.get_continuous_state();
   const Eigen::VectorXd& u = get_input_port(0).Eval(context);
   Eigen::MatrixXd M;
@@ -218,7 +218,6 @@ void SemiQuadTransversePlant::DoCalcTimeDerivatives(const LeafContext& context,
   dynamics_.calc_mass_matrix(x.head(5), &M);
   dynamics_.calc_bias_term(x.head(5), x.tail(5), &Cv);
   dynamics_.calc_gravity_term(x.head(5), &G);
-  derivatives->resize(10);
   derivatives->head(5) = x.tail(5);
   derivatives->tail(5) = M.ldlt().solve(dynamics_.actuation_matrix * u - Cv - G);
 }

@@ -116,7 +116,7 @@ class SemiQuadTransversePlant final : public LeafSystem {
                 const Eigen::VectorXd& v) const;
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* derivatives) const final;
+  void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* derivatives) const final;
 
   ManipulatorDynamics dynamics_;
   SemiQuadTransverseGait gait_;

@@ -493,7 +493,7 @@ void SemiQuadWalkerPlant::CalcDoubleSupportPath(const Eigen::VectorXd& q_start, 
 }
 
 void SemiQuadWalkerPlant::DoCalcTimeDerivatives(const LeafContext& context,
-                                                Eigen::VectorXd* derivatives) const {
+                                                DerivativeOutput* derivatives) const {
   const auto& x = context.get_continuous_state();
   if (ReadMode(context) == static_cast<int>(SemiQuadWalkerMode::kDoubleSupport) &&
       options_.double_support == SemiQuadDoubleSupport::kKinematic) {

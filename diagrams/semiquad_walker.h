@@ -218,7 +218,7 @@ class SemiQuadWalkerPlant final : public LeafSystem {
                              Eigen::VectorXd* q, Eigen::VectorXd* qdot) const;
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* derivatives) const final;
+  void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* derivatives) const final;
   int ReadMode(const LeafContext& context) const;
   bool InDynamicDoubleSupport(const LeafContext& context) const;
 

@@ -147,24 +147,16 @@ void Diagram::DispatchSetDefaultContext(Context* context) const {
 }
 
 void Diagram::DispatchCalcTimeDerivatives(const Context& context,
-                                          Eigen::VectorXd* derivatives) const {
-  const auto& diagram_context = static_cast<const DiagramContext&>(context);
-  std::vector<Eigen::VectorXd>& scratch = diagram_context.derivative_scratch();
+                                          DerivativeOutput* derivatives) const {
   int k = 0;
   try {  // one handler for the loop: a handler per leaf costs inlining in the hot path
     for (; k < static_cast<int>(leaves_.size()); ++k) {
       const int n = leaves_[k]->num_continuous_states();
       if (n == 0) continue;
-      leaves_[k]->DoCalcTimeDerivatives(context.get_leaf_context(k), &scratch[k]);
-      if (scratch[k].size() != n) {
-        const auto written = scratch[k].size();
-        scratch[k].resize(n);
-        internal::ThrowLogicError(internal::StrCat(
-            "LeafSystem::DoCalcTimeDerivatives(): system '", leaves_[k]->GetPathName(),
-            "' resized its derivative vector to ", written, "; it has ", n,
-            " continuous states. Write the elements; do not resize."));
-      }
-      derivatives->segment(leaf_xc_offsets_[k], n) = scratch[k];
+      // The leaf writes straight into its segment of the root's derivative.
+      DerivativeOutput leaf_derivatives(derivatives->data() + leaf_xc_offsets_[k], n,
+                                        *leaves_[k]);
+      leaves_[k]->DoCalcTimeDerivatives(context.get_leaf_context(k), &leaf_derivatives);
     }
   } catch (...) {
     internal::RethrowWithContext(internal::StrCat(

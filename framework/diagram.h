@@ -91,7 +91,7 @@ class Diagram final : public System {
   std::unique_ptr<Context> DispatchCreateDefaultContext() const final;
   void DispatchSetDefaultContext(Context* context) const final;
   void DispatchCalcTimeDerivatives(const Context& context,
-                                   Eigen::VectorXd* derivatives) const final;
+                                   DerivativeOutput* derivatives) const final;
   std::vector<int> PathTo(const System& subsystem) const;
 
   std::vector<std::unique_ptr<System>> subsystems_;

@@ -21,9 +21,6 @@ DiagramContext::DiagramContext(const Diagram* diagram,
     }
     num_xc_ += sub.num_continuous_states();
   }
-  derivative_scratch_.resize(leaves.size());
-  for (size_t k = 0; k < leaves.size(); ++k)
-    derivative_scratch_[k].resize(leaves[k]->num_continuous_states());
   SetLeaves(std::move(leaves), std::move(offsets));
   BecomeRoot();
 }

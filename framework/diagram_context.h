@@ -37,9 +37,6 @@ class DiagramContext final : public Context {
   void ResolveSubsystemInput(int subsystem, int port, bool honor_fixed,
                              internal::InputSlot* slot) const;
 
-  // Scratch space for the leaves' derivatives (used by Diagram).
-  std::vector<Eigen::VectorXd>& derivative_scratch() const { return derivative_scratch_; }
-
  private:
   void InvalidateInput(int index) const final;
   void DoSetFrom(const Context& other) final;
@@ -50,7 +47,6 @@ class DiagramContext final : public Context {
   const Diagram* diagram_;
   std::vector<std::unique_ptr<Context>> subcontexts_;
   std::vector<int> sub_xc_offsets_;  // of each subcontext's state within this context's
-  mutable std::vector<Eigen::VectorXd> derivative_scratch_;
 };
 
 }  // namespace poincare

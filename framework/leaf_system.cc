@@ -225,7 +225,7 @@ void LeafSystem::set_default_numeric_parameter(int index, const Eigen::VectorXd&
   default_params_[index] = value;
 }
 
-void LeafSystem::DoCalcTimeDerivatives(const LeafContext&, Eigen::VectorXd* derivatives) const {
+void LeafSystem::DoCalcTimeDerivatives(const LeafContext&, DerivativeOutput* derivatives) const {
   POINCARE_THROW_UNLESS(derivatives->size() == 0, "LeafSystem: system '", GetPathName(),
                         "' declares ", derivatives->size(),
                         " continuous states but does not override DoCalcTimeDerivatives().");
@@ -254,7 +254,7 @@ void LeafSystem::DispatchSetDefaultContext(Context* context) const {
 }
 
 void LeafSystem::DispatchCalcTimeDerivatives(const Context& context,
-                                             Eigen::VectorXd* derivatives) const {
+                                             DerivativeOutput* derivatives) const {
   try {
     DoCalcTimeDerivatives(static_cast<const LeafContext&>(context), derivatives);
   } catch (...) {

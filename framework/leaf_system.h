@@ -218,9 +218,10 @@ class LeafSystem : public System {
   void set_default_numeric_parameter(int index, const Eigen::VectorXd& value);
 
   /// Computes xdot. The default has no continuous state.
-  /// @param[out] derivatives already sized to num_continuous_states().
+  /// @param[out] derivatives a view of num_continuous_states() elements, written in place
+  ///        (see derivative_output.h); it cannot be resized.
   virtual void DoCalcTimeDerivatives(const LeafContext& context,
-                                     Eigen::VectorXd* derivatives) const;
+                                     DerivativeOutput* derivatives) const;
   /// Hook to adjust a freshly defaulted context (e.g. a state computed from parameters).
   virtual void SetDefaultState(LeafContext* context) const;
 
@@ -242,7 +243,7 @@ class LeafSystem : public System {
   std::unique_ptr<Context> DispatchCreateDefaultContext() const final;
   void DispatchSetDefaultContext(Context* context) const final;
   void DispatchCalcTimeDerivatives(const Context& context,
-                                   Eigen::VectorXd* derivatives) const final;
+                                   DerivativeOutput* derivatives) const final;
   OutputPort& DeclareAbstractOutputPortErased(
       std::string name, std::unique_ptr<AbstractValue> model,
       std::function<void(const LeafContext&, AbstractValue*)> calc, Prerequisites prereqs);

@@ -92,15 +92,20 @@ void System::CalcTimeDerivatives(const Context& context, Eigen::VectorXd* deriva
                         "System::CalcTimeDerivatives(): derivatives is null.");
   const int n = num_continuous_states();
   if (derivatives->size() != n) derivatives->resize(n);
-  DispatchCalcTimeDerivatives(context, derivatives);
-  if (derivatives->size() != n) {
-    const auto written = derivatives->size();
-    derivatives->resize(n);
-    internal::ThrowLogicError(internal::StrCat(
-        "System::CalcTimeDerivatives(): system '", GetPathName(),
-        "' resized its derivative vector to ", written, "; it has ", n,
-        " continuous states. Write the elements; do not resize."));
-  }
+  DerivativeOutput output(derivatives, *this);
+  DispatchCalcTimeDerivatives(context, &output);
+}
+
+void System::CalcTimeDerivatives(const Context& context, DerivativeOutput* derivatives) const {
+  ValidateContext(context, "System::CalcTimeDerivatives()");
+  POINCARE_THROW_UNLESS(derivatives != nullptr,
+                        "System::CalcTimeDerivatives(): derivatives is null.");
+  const int n = num_continuous_states();
+  POINCARE_THROW_UNLESS(derivatives->size() == n, "System::CalcTimeDerivatives(): system '",
+                        GetPathName(), "' has ", n, " continuous states but the output has ",
+                        derivatives->size(), " elements.");
+  DerivativeOutput output(derivatives->data(), n, *this);
+  DispatchCalcTimeDerivatives(context, &output);
 }
 
 bool System::HasAnyDirectFeedthrough() const {

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "poincare/framework/derivative_output.h"
 #include "poincare/framework/port.h"
 
 namespace poincare {
@@ -77,6 +78,10 @@ class System {
   /// @param[out] derivatives resized to num_continuous_states().
   /// @throws std::exception if `context` does not belong to this system.
   void CalcTimeDerivatives(const Context& context, Eigen::VectorXd* derivatives) const;
+  /// Computes the time derivatives into a view of num_continuous_states() elements (as a
+  /// leaf that wraps a system writes them into its own derivatives).
+  /// @throws std::exception if `derivatives` has another size.
+  void CalcTimeDerivatives(const Context& context, DerivativeOutput* derivatives) const;
 
   /// True if output `output_port` may depend directly (without passing through state) on
   /// input `input_port`. Decided from the declared prerequisites.
@@ -109,8 +114,9 @@ class System {
 
   virtual std::unique_ptr<Context> DispatchCreateDefaultContext() const = 0;
   virtual void DispatchSetDefaultContext(Context* context) const = 0;
+  /// `derivatives` has num_continuous_states() elements and names this system.
   virtual void DispatchCalcTimeDerivatives(const Context& context,
-                                           Eigen::VectorXd* derivatives) const = 0;
+                                           DerivativeOutput* derivatives) const = 0;
 
  private:
   friend class Diagram;

@@ -134,7 +134,7 @@ void CartPole::SetState(Context* context, const Eigen::Ref<const Eigen::VectorXd
 }
 
 void CartPole::DoCalcTimeDerivatives(const LeafContext& context,
-                                     Eigen::VectorXd* derivatives) const {
+                                     DerivativeOutput* derivatives) const {
   const auto& x = context.get_continuous_state();
   const double u = force_input_port().Eval(context)[0];
   const Eigen::Matrix2d m = MassMatrix(params_, x[1]);

@@ -97,7 +97,7 @@ class CartPole final : public LeafSystem {
                 const Eigen::Ref<const Eigen::VectorXd>& v) const;
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* derivatives) const final;
+  void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* derivatives) const final;
 
   Params params_;
 };

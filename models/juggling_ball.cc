@@ -79,7 +79,7 @@ double JugglingBall::CalcTimeSinceImpact(const Params& p, double b, double v) {
   return (std::sqrt(v * v + 2.0 * p.gravity * b) - v) / p.gravity;
 }
 
-void JugglingBall::DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const {
+void JugglingBall::DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const {
   (*xdot)[0] = c.get_continuous_state()[1];
   (*xdot)[1] = -c.get_numeric_parameter(1)[0];
 }

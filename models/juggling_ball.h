@@ -62,7 +62,7 @@ class JugglingBall final : public LeafSystem {
   static double CalcFlightTime(const Params& params, double height, double velocity);
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const final;
+  void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const final;
   Params params_;
 };
 

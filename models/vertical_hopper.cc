@@ -79,18 +79,18 @@ VerticalHopper::VerticalHopper(const Params& params) : params_(params) {
                       state_and_mode, {"section"})
                       .get_index();
 
-  DeclareMode("flight", [this](const LeafContext& c, Eigen::VectorXd* xdot) {
+  DeclareMode("flight", [this](const LeafContext& c, DerivativeOutput* xdot) {
     (*xdot)[0] = c.get_continuous_state()[1];
     (*xdot)[1] = -c.get_numeric_parameter(gravity_param_)[0];
   });
-  DeclareMode("compression", [this](const LeafContext& c, Eigen::VectorXd* xdot) {
+  DeclareMode("compression", [this](const LeafContext& c, DerivativeOutput* xdot) {
     const double w = c.get_numeric_parameter(omega_param_)[0];
     const double b = c.get_numeric_parameter(beta_param_)[0];
     const auto& x = c.get_continuous_state();
     (*xdot)[0] = x[1];
     (*xdot)[1] = -w * w * (1.0 + b * b) * x[0] - 2.0 * w * b * x[1];
   });
-  DeclareMode("decompression", [this](const LeafContext& c, Eigen::VectorXd* xdot) {
+  DeclareMode("decompression", [this](const LeafContext& c, DerivativeOutput* xdot) {
     const double w2 = c.get_numeric_parameter(omega_param_)[0] * c.get_discrete_state(1)[2];
     const double b = c.get_numeric_parameter(beta_param_)[0];
     const auto& x = c.get_continuous_state();

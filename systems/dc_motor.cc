@@ -154,7 +154,7 @@ double DcMotor::Saturate(double joint_torque) const {
 }
 
 void DcMotor::DoCalcTimeDerivatives(const LeafContext& context,
-                                    Eigen::VectorXd* derivatives) const {
+                                    DerivativeOutput* derivatives) const {
   if (!has_current_state()) return;  // no continuous state: nothing to compute
   // L di/dt = V - R i - k_e n omega.
   const double i = context.get_continuous_state()[0];

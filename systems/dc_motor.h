@@ -170,7 +170,7 @@ class DcMotor final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& context,
-                             Eigen::VectorXd* derivatives) const final;
+                             DerivativeOutput* derivatives) const final;
   double CalcCurrent(const LeafContext& context) const;
   double Saturate(double joint_torque) const;
 

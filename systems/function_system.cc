@@ -71,10 +71,12 @@ void FunctionSystem::CheckSize(const char* what, const Eigen::VectorXd& value,
 }
 
 void FunctionSystem::DoCalcTimeDerivatives(const LeafContext& context,
-                                           Eigen::VectorXd* derivatives) const {
+                                           DerivativeOutput* derivatives) const {
   if (!derivative_) return;  // The static form has no state; `derivatives` is empty.
-  *derivatives = derivative_(context.get_time(), context.get_continuous_state(), EvalInput(context));
-  CheckSize("the derivative function", *derivatives, num_continuous_states());
+  const Eigen::VectorXd value =
+      derivative_(context.get_time(), context.get_continuous_state(), EvalInput(context));
+  CheckSize("the derivative function", value, num_continuous_states());
+  *derivatives = value;
 }
 
 }  // namespace poincare

@@ -68,7 +68,7 @@ class FunctionSystem final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& context,
-                             Eigen::VectorXd* derivatives) const final;
+                             DerivativeOutput* derivatives) const final;
   const Eigen::VectorXd& EvalInput(const LeafContext& context) const;
   void CheckSize(const char* what, const Eigen::VectorXd& value, Eigen::Index expected) const;
 

@@ -75,7 +75,7 @@ LeafContext& GuardResetWrapper::Sync(const LeafContext& c, const std::vector<int
   return leaf;
 }
 
-void GuardResetWrapper::DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const {
+void GuardResetWrapper::DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const {
   wrapped_->CalcTimeDerivatives(Sync(c, all_inputs_), xdot);
 }
 

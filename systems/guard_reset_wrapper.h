@@ -86,7 +86,7 @@ class GuardResetWrapper final : public LeafSystem {
   };
   // Copies time, state, parameters and the listed inputs into the inner context.
   LeafContext& Sync(const LeafContext& context, const std::vector<int>& inputs) const;
-  void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const final;
+  void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const final;
 
   std::unique_ptr<LeafSystem> wrapped_;
   std::vector<int> all_inputs_;

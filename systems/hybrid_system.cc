@@ -146,7 +146,7 @@ const HybridSystem::Transition& HybridSystem::DeclareTransition(
   return transitions_.back();
 }
 
-void HybridSystem::DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const {
+void HybridSystem::DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const {
   const int mode = ReadMode(context, "HybridSystem::CalcTimeDerivatives()");
   const ModeFlow& flow = modes_[mode].flow;
   if (flow) {

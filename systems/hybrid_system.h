@@ -52,7 +52,7 @@ namespace poincare {
 class HybridSystem : public LeafSystem {
  public:
   /// The flow of one mode: writes x' (already sized) for the context's state.
-  using ModeFlow = std::function<void(const LeafContext& context, Eigen::VectorXd* xdot)>;
+  using ModeFlow = std::function<void(const LeafContext& context, DerivativeOutput* xdot)>;
 
   /// A transition from one mode to another, as declared.
   struct Transition {
@@ -124,7 +124,7 @@ class HybridSystem : public LeafSystem {
     std::string name;
     ModeFlow flow;
   };
-  void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const final;
+  void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const final;
   int ReadMode(const LeafContext& context, const char* function) const;
 
   std::vector<Mode> modes_;

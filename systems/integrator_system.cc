@@ -52,7 +52,7 @@ void IntegratorSystem::SetIntegralValue(Context* context, const Eigen::VectorXd&
 }
 
 void IntegratorSystem::DoCalcTimeDerivatives(const LeafContext& context,
-                                             Eigen::VectorXd* derivatives) const {
+                                             DerivativeOutput* derivatives) const {
   *derivatives = get_input_port(0).Eval(context);
 }
 

@@ -47,7 +47,7 @@ class IntegratorSystem final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& context,
-                             Eigen::VectorXd* derivatives) const final;
+                             DerivativeOutput* derivatives) const final;
 };
 
 }  // namespace poincare

@@ -79,7 +79,7 @@ void LinearSystem::set_default_state(const Eigen::VectorXd& x0) {
 }
 
 void LinearSystem::DoCalcTimeDerivatives(const LeafContext& context,
-                                         Eigen::VectorXd* derivatives) const {
+                                         DerivativeOutput* derivatives) const {
   derivatives->noalias() = A_ * context.get_continuous_state();
   if (num_inputs() > 0) derivatives->noalias() += B_ * get_input_port(0).Eval(context);
 }

@@ -57,7 +57,7 @@ class LinearSystem final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& context,
-                             Eigen::VectorXd* derivatives) const final;
+                             DerivativeOutput* derivatives) const final;
 
   const Eigen::MatrixXd A_, B_, C_, D_;
 };

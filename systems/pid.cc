@@ -54,7 +54,7 @@ Pid::Pid(const Eigen::VectorXd& kp, const Eigen::VectorXd& ki, const Eigen::Vect
       Prerequisites::Of({Source::kContinuousState, Source::kParameters}).AndInput(0).AndInput(1));
 }
 
-void Pid::DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* derivatives) const {
+void Pid::DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* derivatives) const {
   *derivatives = get_input_port(0).Eval(context);
 }
 

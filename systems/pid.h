@@ -58,7 +58,7 @@ class Pid final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& context,
-                             Eigen::VectorXd* derivatives) const final;
+                             DerivativeOutput* derivatives) const final;
 };
 
 }  // namespace poincare

@@ -380,7 +380,7 @@ void SimbodyPlant::CalcForwardDynamicsValue(const LeafContext& context,
 }
 
 void SimbodyPlant::DoCalcTimeDerivatives(const LeafContext& context,
-                                         Eigen::VectorXd* derivatives) const {
+                                         DerivativeOutput* derivatives) const {
   const Eigen::VectorXd& vdot = EvalCacheVector(context, forward_dynamics_cache_);
   const auto& x = context.get_continuous_state();
   if (nq_ == nv_) {

@@ -263,7 +263,7 @@ class SimbodyPlant final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& context,
-                             Eigen::VectorXd* derivatives) const final;
+                             DerivativeOutput* derivatives) const final;
   void SetDefaultState(LeafContext* context) const final;
 
   const LeafContext& GetMyContext(const Context& context, const char* function) const;

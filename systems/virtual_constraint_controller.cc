@@ -308,7 +308,7 @@ void VirtualConstraintController::CalcTorque(int phase, double phase_time_sec,
 }
 
 void VirtualConstraintController::DoCalcTimeDerivatives(const LeafContext& context,
-                                                        Eigen::VectorXd* derivatives) const {
+                                                        DerivativeOutput* derivatives) const {
   const Eigen::VectorXd& x = get_input_port(0).Eval(context);
   const int phase = ReadPhase(context);
   if (law_ == VirtualConstraintControlLaw::kPidOnTimeReference) {

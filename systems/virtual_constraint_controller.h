@@ -198,7 +198,7 @@ class VirtualConstraintController final : public LeafSystem {
   double ReadPhaseTime(const LeafContext& context) const;
   // The integral over the current phase (see restart_integral_on_input_phase_change).
   Eigen::VectorXd ReadIntegral(const LeafContext& context) const;
-  void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* derivatives) const final;
+  void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* derivatives) const final;
 
   std::vector<VirtualConstraint> phases_;
   ManipulatorDynamics plant_;

@@ -30,7 +30,7 @@ class VanDerPolOscillator final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     const double x = c.get_continuous_state()[0], y = c.get_continuous_state()[1];
     const double mu = c.get_numeric_parameter(0)[0];
     (*xdot)[0] = y;

@@ -95,7 +95,8 @@ class BouncingBall final : public poincare::LeafSystem,
   double Gap(const poincare::LeafContext& c) const {
     return c.get_continuous_state()[0] - get_input_port(0).Eval(c)[0];
   }
-  void DoCalcTimeDerivatives(const poincare::LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const poincare::LeafContext& c,
+                             poincare::DerivativeOutput* xdot) const final {
     (*xdot)[0] = c.get_continuous_state()[1];
     (*xdot)[1] = -kGravity;
   }

@@ -52,7 +52,8 @@ class KickedOscillator final : public poincare::LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const poincare::LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const poincare::LeafContext& c,
+                             poincare::DerivativeOutput* xdot) const final {
     const double omega = c.get_numeric_parameter(0)[0];
     const double zeta = c.get_numeric_parameter(1)[0];
     const auto& x = c.get_continuous_state();

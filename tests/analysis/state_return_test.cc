@@ -42,7 +42,7 @@ class BookkeepingOscillator final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     const auto& x = c.get_continuous_state();
     *xdot << x[1], -x[0] - 0.2 * x[1];
   }

@@ -18,7 +18,7 @@ class VanDerPol final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     const double x = c.get_continuous_state()[0], y = c.get_continuous_state()[1];
     const double mu = c.get_numeric_parameter(0)[0];
     (*xdot)[0] = y;
@@ -50,7 +50,7 @@ class KickedOscillator final : public LeafSystem {
   static double Contraction(double zeta) { return std::exp(-zeta * Period(zeta)); }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& ctx, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& ctx, DerivativeOutput* xdot) const final {
     const double zeta = ctx.get_numeric_parameter(0)[0];
     (*xdot)[0] = ctx.get_continuous_state()[1];
     (*xdot)[1] = -ctx.get_continuous_state()[0] - 2.0 * zeta * ctx.get_continuous_state()[1];

@@ -225,7 +225,7 @@ class FlippingCartPole final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const final {
     const auto& x = context.get_continuous_state();
     const double u = get_input_port(0).Eval(context)[0];
     const Eigen::Matrix2d m = plant_.CalcMassMatrix(x.head(2));

@@ -69,7 +69,7 @@ class SimplestWalker final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     const auto& x = c.get_continuous_state();
     const double gamma = c.get_numeric_parameter(0)[0];
     const double s = std::sin(x[0] - gamma);
@@ -127,7 +127,7 @@ class CompassGait final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     const auto& x = c.get_continuous_state();
     const double m = p_.mass_leg, mh = p_.mass_hip, a = p_.a, b = p_.b, l = a + b, g = p_.gravity;
     const double co = std::cos(x[1] - x[0]), s = std::sin(x[0] - x[1]);

@@ -24,7 +24,7 @@ class Lag final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     (*xdot)[0] = -c.get_continuous_state()[0] + k_ * get_input_port(0).Eval(c)[0];
   }
   double k_;

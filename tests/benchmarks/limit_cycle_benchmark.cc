@@ -53,7 +53,7 @@ class VanDerPol final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     const double x = c.get_continuous_state()[0], y = c.get_continuous_state()[1];
     (*xdot)[0] = y;
     (*xdot)[1] = c.get_numeric_parameter(0)[0] * (1.0 - x * x) * y - x;

@@ -107,7 +107,7 @@ class AcrobotPlant final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const final {
     const auto& x = context.get_continuous_state();
     const Eigen::VectorXd q = x.head(2), v = x.tail(2);
     const double u = get_input_port(0).Eval(context)[0];

@@ -27,7 +27,8 @@ class KickedBall final : public poincare::LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const poincare::LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const poincare::LeafContext& c,
+                             poincare::DerivativeOutput* xdot) const final {
     (*xdot)[0] = c.get_continuous_state()[1];
     (*xdot)[1] = -kGravity;
   }

@@ -61,7 +61,7 @@ class Probe final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     // Reads the same output twice: the second read must come from the cache.
     *xdot = -get_output_port(kOfAll).Eval(c) - 0.0 * get_output_port(kOfAll).Eval(c);
   }

@@ -63,7 +63,7 @@ class Tracer final : public LeafSystem {
   int of_time_ = -1, of_state_ = -1, of_input_ = -1;
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     *xdot = -c.get_continuous_state();
   }
   CacheIndex<std::vector<double>> as_list_;
@@ -244,7 +244,7 @@ class Forgetful final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     (*xdot)[0] = -get_output_port(0).Eval(c)[0];
   }
 };

@@ -34,7 +34,7 @@ class Sine final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     (*xdot)[0] = c.get_continuous_state()[1];
     (*xdot)[1] = -c.get_continuous_state()[0];
   }
@@ -124,7 +124,7 @@ class SwitchedSine final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     (*xdot)[0] = c.get_continuous_state()[1];
     (*xdot)[1] = -c.get_continuous_state()[0];
   }

@@ -40,7 +40,7 @@ class Clock final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext&, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext&, DerivativeOutput* xdot) const final {
     (*xdot)[0] = 1.0;
   }
 };
@@ -204,7 +204,7 @@ TEST(GuardEventTest, ZenoByUnresolvableRefiringNamesTheRule) {
     }
 
    private:
-    void DoCalcTimeDerivatives(const LeafContext&, Eigen::VectorXd* xdot) const final {
+    void DoCalcTimeDerivatives(const LeafContext&, DerivativeOutput* xdot) const final {
       (*xdot)[0] = 100.0;  // 1e-9 m back takes 1e-11 s to cover again
     }
   };
@@ -278,7 +278,7 @@ TEST(GuardEventTest, ResetIntoTheBandMovingInwardPassesThroughWithAWarning) {
     }
 
    private:
-    void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+    void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
       (*xdot)[0] = c.get_continuous_state()[1];
       (*xdot)[1] = -kGravity;
     }
@@ -351,7 +351,7 @@ TEST(GuardEventTest, ANonFiniteGuardValueIsAFailureNamingTheGuardAndTime) {
     }
 
    private:
-    void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+    void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
       (*xdot)[0] = c.get_continuous_state()[1];
       (*xdot)[1] = -kGravity;
     }
@@ -384,7 +384,7 @@ class Throwing final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     if (!in_reset_ && c.get_time() > 0.25) throw E("drag model out of range");
     (*xdot)[0] = c.get_continuous_state()[1];
     (*xdot)[1] = -kGravity;
@@ -435,7 +435,7 @@ TEST(GuardEventTest, AnExceptionFromAGuardFunctionNamesTheGuardAndTime) {
     }
 
    private:
-    void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+    void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
       (*xdot)[0] = c.get_continuous_state()[1];
       (*xdot)[1] = -kGravity;
     }
@@ -460,7 +460,7 @@ TEST(GuardEventTest, AFiniteTimeBlowUpIsReportedAsADivergence) {
     BlowUp() { DeclareContinuousState(Eigen::VectorXd::Ones(1), {"x"}); }
 
    private:
-    void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+    void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
       (*xdot)[0] = c.get_continuous_state()[0] * c.get_continuous_state()[0];
     }
   };
@@ -480,7 +480,7 @@ class Resizing final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext&, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext&, DerivativeOutput* xdot) const final {
     *xdot = Eigen::VectorXd::Ones(written_);
   }
   int written_;
@@ -490,7 +490,8 @@ TEST(GuardEventTest, ADerivativeResizedToZeroIsAnErrorNamingTheSystem) {
   Resizing leaf(0);
   Simulator simulator(leaf, TightOptions());
   EXPECT_THAT([&] { simulator.AdvanceTo(1.0); },
-              ThrowsWithMessage("resized its derivative vector to 0; it has 2 continuous states"));
+              ThrowsWithMessage("assigned a vector of size 0 to its time derivatives; it has 2 "
+                                "continuous states"));
 }
 
 TEST(GuardEventTest, AWronglySizedDerivativeInsideADiagramIsAnErrorNamingTheSystem) {
@@ -500,8 +501,8 @@ TEST(GuardEventTest, AWronglySizedDerivativeInsideADiagramIsAnErrorNamingTheSyst
     auto diagram = builder.Build();
     Simulator simulator(*diagram, TightOptions());
     EXPECT_THAT([&] { simulator.AdvanceTo(1.0); },
-                ThrowsWithMessage("lag' resized its derivative vector to " +
-                                  std::to_string(written) + "; it has 2 continuous states"));
+                ThrowsWithMessage("lag' assigned a vector of size " + std::to_string(written) +
+                                  " to its time derivatives; it has 2 continuous states"));
   }
 }
 

@@ -353,7 +353,7 @@ class Oscillator final : public LeafSystem {
   Oscillator() { DeclareContinuousState(Eigen::Vector2d(1.0, 0.0), {"x", "v"}); }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     (*xdot)[0] = c.get_continuous_state()[1];
     (*xdot)[1] = -c.get_continuous_state()[0];
   }
@@ -599,7 +599,7 @@ class FastLag final : public LeafSystem {
   FastLag() { DeclareContinuousState(Eigen::VectorXd::Zero(1), {"x"}); }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     (*xdot)[0] = -(c.get_continuous_state()[0] - std::sin(c.get_time())) / 1e-5;
   }
 };

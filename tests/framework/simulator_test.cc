@@ -88,7 +88,7 @@ class Clock final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext&, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext&, DerivativeOutput* xdot) const final {
     (*xdot)[0] = 1.0;
   }
 };
@@ -228,7 +228,9 @@ class Sampler final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext&, Eigen::VectorXd* xdot) const final { (*xdot)[0] = 1.0; }
+  void DoCalcTimeDerivatives(const LeafContext&, DerivativeOutput* xdot) const final {
+    (*xdot)[0] = 1.0;
+  }
 };
 
 TEST(SimulatorDiscreteTest, PeriodicUpdatesHappenAtTheirTimesBetweenSteps) {
@@ -247,7 +249,7 @@ class Breaks final : public LeafSystem {
   Breaks() { DeclareContinuousState(Eigen::VectorXd::Zero(1), {"z"}); }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     (*xdot)[0] = c.get_time() < 0.5 ? 1.0 : std::nan("");
   }
 };

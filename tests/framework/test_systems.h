@@ -42,7 +42,7 @@ class TestIntegrator final : public LeafSystem {
   void set_initial_state(const Eigen::VectorXd& x0) { set_default_continuous_state(x0); }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const final {
     *xdot = get_input_port(0).Eval(context);
   }
 };
@@ -92,7 +92,7 @@ class Ball final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     (*xdot)[0] = c.get_continuous_state()[1];
     (*xdot)[1] = -9.81;
   }

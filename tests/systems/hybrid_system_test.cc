@@ -20,7 +20,7 @@ class TwoModeClock final : public HybridSystem {
  public:
   TwoModeClock() {
     DeclareContinuousState(Eigen::VectorXd::Zero(1), {"x"});
-    auto unit_rate = [](const LeafContext&, Eigen::VectorXd* xdot) { (*xdot)[0] = 1.0; };
+    auto unit_rate = [](const LeafContext&, DerivativeOutput* xdot) { (*xdot)[0] = 1.0; };
     DeclareMode("a", unit_rate);
     DeclareMode("b", unit_rate);
     auto x = [](const LeafContext& c) { return c.get_continuous_state()[0]; };
@@ -64,7 +64,7 @@ class StrictTwoModeClock final : public HybridSystem {
  public:
   StrictTwoModeClock() {
     DeclareContinuousState(Eigen::VectorXd::Zero(1), {"x"});
-    auto unit_rate = [](const LeafContext&, Eigen::VectorXd* xdot) { (*xdot)[0] = 1.0; };
+    auto unit_rate = [](const LeafContext&, DerivativeOutput* xdot) { (*xdot)[0] = 1.0; };
     DeclareMode("a", unit_rate);
     DeclareMode("b", unit_rate);
     auto x_minus = [](double mode, double level) {

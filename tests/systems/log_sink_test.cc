@@ -37,7 +37,7 @@ class Sawtooth final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext&, Eigen::VectorXd* derivatives) const final {
+  void DoCalcTimeDerivatives(const LeafContext&, DerivativeOutput* derivatives) const final {
     (*derivatives)[0] = -1.0;
   }
 };

@@ -34,7 +34,7 @@ class SineSection final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext&, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext&, DerivativeOutput* xdot) const final {
     (*xdot)[0] = 1.0;
   }
   double period_;

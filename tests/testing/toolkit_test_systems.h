@@ -33,7 +33,8 @@ class Pendulum final : public LeafSystem, public testing::ProvidesStateJacobian 
         Prerequisites::Of({Source::kContinuousState}));
     DeclareVectorOutputPort("acceleration", 1, [this](const LeafContext& c, Eigen::VectorXd* y) {
       Eigen::VectorXd xdot(2);
-      DoCalcTimeDerivatives(c, &xdot);
+      DerivativeOutput output(&xdot, *this);
+      DoCalcTimeDerivatives(c, &output);
       *y = xdot.tail(1);
     });
   }
@@ -55,7 +56,7 @@ class Pendulum final : public LeafSystem, public testing::ProvidesStateJacobian 
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     const auto& x = c.get_continuous_state();
     const double l = c.get_numeric_parameter(0)[0], b = c.get_numeric_parameter(1)[0];
     const double tau = get_input_port(0).Eval(c)[0];
@@ -88,7 +89,7 @@ class ScaledSum final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     *xdot = -c.get_continuous_state();
   }
 };
@@ -125,7 +126,7 @@ class Ball final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     (*xdot)[0] = c.get_continuous_state()[1];
     (*xdot)[1] = -kGravity;
   }
@@ -141,7 +142,7 @@ class CounterReader final : public LeafSystem {
   CounterReader() { DeclareContinuousState(Eigen::VectorXd::Constant(1, 1.0), {"x"}); }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     ++global_evaluation_counter;
     (*xdot)[0] = -c.get_continuous_state()[0] + 1e-6 * static_cast<double>(global_evaluation_counter);
   }
@@ -161,7 +162,7 @@ class HopfOscillator final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     const auto& s = c.get_continuous_state();
     const double mu = c.get_numeric_parameter(0)[0];
     const double a = mu * (1.0 - s.squaredNorm());

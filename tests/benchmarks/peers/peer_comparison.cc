@@ -648,7 +648,7 @@ class Rotor final : public LeafSystem {
   }
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& c, Eigen::VectorXd* xdot) const final {
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
     (*xdot)[0] = (get_input_port(0).Eval(c)[0] - kDamping * c.get_continuous_state()[0]) / kInertia;
   }
 };

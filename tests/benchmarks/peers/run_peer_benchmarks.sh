@@ -6,7 +6,8 @@
 #   - the SemiQuad walker for 10 steps: poincare against a bare MultibodyModel loop;
 #   - the coupled hoppers' limit cycle: FindLimitCycle against SciPy's Levenberg-Marquardt
 #     (least_squares) around solve_ivp;
-#   - rings of 1, 10, 100 and 1000 coupled oscillators: poincare against a hand-written loop;
+#   - rings of 1, 10, 100 and 1000 coupled oscillators: poincare against a hand-written loop,
+#     and from 1 to 2000 oscillators for the scaling figure (ring_scaling.svg, gnuplot);
 #   - the integrators: the hoppers' 100 s and limit cycle with Dormand-Prince 5(4) and 8(5,3)
 #     against SciPy's DOP853, and a stiff DC motor with Radau5 against SciPy's Radau.
 # Installs what is missing (Debian packages; root or sudo), builds the one program it needs
@@ -33,7 +34,7 @@ out="${OUT:-$build_dir/peers}"
 need=""
 for p in build-essential cmake ninja-build pkg-config libeigen3-dev libsimbody-dev \
          liburdfdom-dev libceres-dev libgtest-dev libgmock-dev libbenchmark-dev \
-         python3 python3-numpy python3-scipy octave; do
+         python3 python3-numpy python3-scipy octave gnuplot-nox; do
   status="$(dpkg-query -W -f='${db:Status-Abbrev}' "$p" 2>/dev/null || true)"
   [ "${status:0:2}" = "ii" ] || need="$need $p"
 done
@@ -86,6 +87,11 @@ echo "peers: SemiQuad walker (C++)" >&2
 "$cpp" walker --repeats "$r_cpp" --events "$out/walker_events.csv" > "$out/walker.json"
 echo "peers: rings of oscillators (C++)" >&2
 "$cpp" ring --repeats "$r_cpp" > "$out/ring.json"
+echo "peers: rings from 2 to 4000 blocks, the scaling figure" >&2
+"$cpp" ring --repeats "$r_cpp" --sizes 1,2,5,10,20,50,100,200,500,1000,2000 \
+    > "$out/ring_scaling.json"
+"$py" "$here/plot_ring_scaling.py" "$out/ring_scaling.json" "$out/ring_scaling.svg" \
+    > "$out/ring_scaling.txt"
 echo "peers: integrators (hoppers with DP5 and DOP853, SciPy DOP853, the stiff DC motor)" >&2
 "$cpp" hoppers --repeats "$r_cpp" --scheme dp5 --events "$out/bottoms_poincare_dp5.csv" \
     > "$out/hoppers_cpp_dp5.json"

@@ -146,7 +146,7 @@ const HybridSystem::Transition& HybridSystem::DeclareTransition(
   return transitions_.back();
 }
 
-void HybridSystem::DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const {
+void HybridSystem::DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const {
   // The mode read inline (this runs for every derivative); a value that is not a mode
   // index goes through ReadMode() for its message.
   const double value = context.get_discrete_state(0)[0];

@@ -118,11 +118,31 @@ void CalcSemiQuadDoubleSupportAffineMap(const ManipulatorDynamics& dynamics,
                                         const Eigen::Ref<const Eigen::VectorXd>& v,
                                         const Eigen::Vector2d& anchor, double rate_per_sec,
                                         SemiQuadDoubleSupportAffineMap* map) {
-  Eigen::MatrixXd M;
-  Eigen::VectorXd Cv, G;
-  dynamics.calc_mass_matrix(q, &M);
-  dynamics.calc_bias_term(q, v, &Cv);
-  dynamics.calc_gravity_term(q, &G);
+  ManipulatorTerms terms;  // the factorization stays empty: the map does not use it
+  dynamics.calc_mass_matrix(q, &terms.mass_matrix);
+  dynamics.calc_bias_term(q, v, &terms.bias_term);
+  dynamics.calc_gravity_term(q, &terms.gravity_term);
+  CalcSemiQuadDoubleSupportAffineMap(terms, dynamics.actuation_matrix, q, v, anchor, rate_per_sec,
+                                     map);
+}
+
+void CalcSemiQuadDoubleSupportAffineMap(const ManipulatorTerms& terms,
+                                        const Eigen::MatrixXd& actuation_matrix,
+                                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                                        const Eigen::Ref<const Eigen::VectorXd>& v,
+                                        const Eigen::Vector2d& anchor, double rate_per_sec,
+                                        SemiQuadDoubleSupportAffineMap* map) {
+  POINCARE_THROW_UNLESS(terms.num_positions() == 5 && terms.bias_term.size() == 5 &&
+                            terms.gravity_term.size() == 5 && actuation_matrix.rows() == 5 &&
+                            actuation_matrix.cols() == 4,
+                        "CalcSemiQuadDoubleSupportAffineMap(): M is ", terms.mass_matrix.rows(),
+                        " x ", terms.mass_matrix.cols(), ", C v and G have dims ",
+                        terms.bias_term.size(), " and ", terms.gravity_term.size(),
+                        ", B is ", actuation_matrix.rows(), " x ", actuation_matrix.cols(),
+                        "; expected the SemiQuad's 5 x 5, 5, 5 and 5 x 4.");
+  const Eigen::MatrixXd& M = terms.mass_matrix;
+  const Eigen::VectorXd& Cv = terms.bias_term;
+  const Eigen::VectorXd& G = terms.gravity_term;
   Eigen::Vector2d p, Jdv;
   Eigen::Matrix<double, 2, 5> J;
   CalcSemiQuadSwingFootKinematics(q, v, &p, &J, &Jdv);
@@ -135,7 +155,7 @@ void CalcSemiQuadDoubleSupportAffineMap(const ManipulatorDynamics& dynamics,
   Eigen::Matrix<double, 7, 5> rhs = Eigen::Matrix<double, 7, 5>::Zero();
   rhs.block<5, 1>(0, 0) = -Cv - G;
   rhs.block<2, 1>(5, 0) = -Jdv - 2.0 * a * (J * v) - a * a * (p - anchor);
-  rhs.block<5, 4>(0, 1) = dynamics.actuation_matrix;
+  rhs.block<5, 4>(0, 1) = actuation_matrix;
   const Eigen::Matrix<double, 7, 5> x = K.partialPivLu().solve(rhs);
   map->vdot0 = x.block<5, 1>(0, 0);
   map->vdot_per_u = x.block<5, 4>(0, 1);
@@ -260,6 +280,10 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
         *m = context.get_discrete_state(kModeGroup);
       },
       Prerequisites::Of({Source::kDiscreteState}));
+  workspace_ = DeclareScratchEntry(
+      "multibody_workspace", ContextWorkspace<MultibodyWorkspace>([this] {
+        return model_.MakeWorkspace();
+      }));
   vdot_cache_ = DeclareVectorCacheEntry(
       "vdot_and_contact_force", 7,
       [this](const LeafContext& context, Eigen::VectorXd* out) {
@@ -268,13 +292,13 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
         out->tail(2).setZero();
         if (InDynamicDoubleSupport(context)) {
           const Eigen::VectorXd& ds = context.get_discrete_state(kDoubleSupportGroup);
-          Eigen::VectorXd vdot;
-          Eigen::Vector2d lambda;
-          CalcSemiQuadDoubleSupportDynamics(dynamics_, x.head(5), x.tail(5),
-                                            get_input_port(0).Eval(context), ds.tail(2),
-                                            options_.contact_stabilization_rate_per_sec, &vdot,
-                                            &lambda);
-          *out << vdot, lambda;
+          const Eigen::VectorXd& u = get_input_port(0).Eval(context);
+          SemiQuadDoubleSupportAffineMap map;
+          CalcSemiQuadDoubleSupportAffineMap(EvalCacheEntry(context, terms_cache_),
+                                             dynamics_.actuation_matrix, x.head(5), x.tail(5),
+                                             ds.tail(2),
+                                             options_.contact_stabilization_rate_per_sec, &map);
+          *out << map.vdot0 + map.vdot_per_u * u, map.lambda0 + map.lambda_per_u * u;
           return;
         }
         auto vdot = out->head(5);
@@ -292,13 +316,11 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
         }
         const Eigen::VectorXd& u = get_input_port(0).Eval(context);
         const Eigen::VectorXd tau = dynamics_.actuation_matrix * u;
-        Eigen::MatrixXd M;
-        Eigen::VectorXd Cv, G;
-        dynamics_.calc_mass_matrix(x.head(5), &M);
-        dynamics_.calc_bias_term(x.head(5), x.tail(5), &Cv);
-        dynamics_.calc_gravity_term(x.head(5), &G);
-        vdot = M.ldlt().solve(tau - Cv - G);
+        const ManipulatorTerms& terms = EvalCacheEntry(context, terms_cache_);
+        vdot = terms.mass_matrix_ldlt.solve(tau - terms.bias_term - terms.gravity_term);
       },
+      // It also reads the manipulator_terms output (declared last, to keep the port
+      // numbers), whose one source, the continuous state, is among these.
       Prerequisites::Of({Source::kContinuousState, Source::kDiscreteState, Source::kTime})
           .AndInput(0));
   DeclareVectorOutputPort(
@@ -311,9 +333,9 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
           return;
         }
         const auto& x = context.get_continuous_state();
-        Eigen::Vector2d f2;
-        dynamics_.calc_ground_reaction(x.head(5), x.tail(5), a.head(5), &f2);
-        *f = f2 - a.tail(2);  // m (a_cm - g) less the rear foot's share
+        Eigen::Vector3d f_W;
+        model_.CalcBaseReactionForce(&Workspace(context), x.head(5), x.tail(5), a.head(5), &f_W);
+        *f = Eigen::Vector2d(f_W.x(), f_W.z()) - a.tail(2);  // m (a_cm - g) less the rear foot's
       },
       Prerequisites::Of({Source::kContinuousState, Source::kDiscreteState, Source::kTime})
           .AndInput(0)
@@ -340,12 +362,21 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
       Prerequisites::Of({Source::kContinuousState, Source::kDiscreteState, Source::kTime})
           .AndInput(0)
           .AndCacheEntry(vdot_cache_));
+
   DeclareVectorOutputPort(
       "double_support_start", 5,
       [](const LeafContext& context, Eigen::VectorXd* q) {
         *q = context.get_discrete_state(kDoubleSupportGroup).segment(1, 5);
       },
       Prerequisites::Of({Source::kDiscreteState}));
+  const OutputPort& terms_port = DeclareAbstractOutputPort<ManipulatorTerms>(
+      "manipulator_terms", ManipulatorTerms{},
+      [this](const LeafContext& context, ManipulatorTerms* terms) {
+        const auto& x = context.get_continuous_state();
+        CalcManipulatorTerms(model_, &Workspace(context), x.head(5), x.tail(5), nullptr, terms);
+      },
+      state_only);
+  terms_cache_ = CacheIndex<ManipulatorTerms>(output_cache_index(terms_port.get_index()));
 
   // Guards, each active in one mode only: the simulator evaluates none of the others.
   auto in_mode = [this](SemiQuadWalkerMode mode) {
@@ -429,6 +460,10 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
 
 int SemiQuadWalkerPlant::ReadMode(const LeafContext& context) const {
   return static_cast<int>(std::lround(context.get_discrete_state(kModeGroup)[0]));
+}
+
+MultibodyWorkspace& SemiQuadWalkerPlant::Workspace(const LeafContext& context) const {
+  return GetMutableScratch(context, workspace_).get();
 }
 
 bool SemiQuadWalkerPlant::InDynamicDoubleSupport(const LeafContext& context) const {
@@ -578,7 +613,8 @@ void SemiQuadNominalPhase::EvaluateTorque(double t, Eigen::VectorXd* u) const {
 
 SemiQuadDoubleSupportController::SemiQuadDoubleSupportController(const SemiQuadWalkerPlant& plant,
                                                                  double kp, double kd)
-    : dynamics_(plant.manipulator_dynamics()),
+    : model_(plant.model()),
+      actuation_matrix_(plant.manipulator_dynamics().actuation_matrix),
       duration_sec_(plant.options().double_support_duration_sec),
       rate_per_sec_(plant.options().contact_stabilization_rate_per_sec),
       target_(plant.phase3_start().head(3)),
@@ -593,6 +629,11 @@ SemiQuadDoubleSupportController::SemiQuadDoubleSupportController(const SemiQuadW
   DeclareVectorInputPort("mode_time", 1);
   DeclareVectorInputPort("double_support_start", 5);
   DeclareVectorInputPort("single_support_torque", 4);
+  DeclareAbstractInputPort("manipulator_terms", ManipulatorTerms{});
+  workspace_ = DeclareScratchEntry(
+      "multibody_workspace", ContextWorkspace<MultibodyWorkspace>([this] {
+        return model_.MakeWorkspace();
+      }));
   const auto in_double_support = [](const LeafContext& context, const InputPort& mode) {
     return std::lround(mode.Eval(context)[0]) ==
            static_cast<long>(SemiQuadWalkerMode::kDoubleSupport);
@@ -618,8 +659,9 @@ SemiQuadDoubleSupportController::SemiQuadDoubleSupportController(const SemiQuadW
           return p;
         }();
         SemiQuadDoubleSupportAffineMap map;  // v' = a0 + A u, lambda = l0 + L u
-        CalcSemiQuadDoubleSupportAffineMap(dynamics_, x.head(5), x.tail(5), anchor, rate_per_sec_,
-                                           &map);
+        CalcSemiQuadDoubleSupportAffineMap(get_input_port(5).Eval<ManipulatorTerms>(context),
+                                           actuation_matrix_, x.head(5), x.tail(5), anchor,
+                                           rate_per_sec_, &map);
         const Eigen::Vector3d a0 = map.vdot0.head(3);
         const Eigen::Vector2d& l0 = map.lambda0;
         const Eigen::Matrix<double, 2, 4>& L = map.lambda_per_u;
@@ -630,8 +672,10 @@ SemiQuadDoubleSupportController::SemiQuadDoubleSupportController(const SemiQuadW
         const Eigen::Vector4d u_motion =
             K.topRows(3).completeOrthogonalDecomposition().solve(Eigen::Vector3d(w - a0));
         const Eigen::VectorXd vdot = map.vdot0 + map.vdot_per_u * u_motion;
-        Eigen::Vector2d f_total;
-        dynamics_.calc_ground_reaction(x.head(5), x.tail(5), vdot, &f_total);
+        Eigen::Vector3d f_W;
+        model_.CalcBaseReactionForce(&GetMutableScratch(context, workspace_).get(), x.head(5),
+                                     x.tail(5), vdot, &f_W);
+        const Eigen::Vector2d f_total(f_W.x(), f_W.z());
         // (With no vertical load there is no friction to share: leave the rear foot none.)
         const double r = std::abs(f_total.y()) > 1e-9 ? f_total.x() / f_total.y() : 0.0;
         K.row(3) = L.row(0) - r * L.row(1);
@@ -639,7 +683,7 @@ SemiQuadDoubleSupportController::SemiQuadDoubleSupportController(const SemiQuadW
         rhs << w - a0, r * l0.y() - l0.x();
         *u = K.partialPivLu().solve(rhs);
       },
-      Prerequisites().AndInput(0).AndInput(1).AndInput(2).AndInput(3).AndInput(4));
+      Prerequisites().AndInput(0).AndInput(1).AndInput(2).AndInput(3).AndInput(4).AndInput(5));
   DeclareVectorOutputPort(
       "reference", 6,
       [this, in_double_support](const LeafContext& context, Eigen::VectorXd* r) {
@@ -716,6 +760,7 @@ SemiQuadWalker::SemiQuadWalker(const SemiQuadWalkerOptions& options) : options_(
   c.ki_default = options.ki;
   c.kd_default = options.kd;
   c.phase_source = VirtualConstraintPhaseSource::kInputPort;
+  c.manipulator_terms_input = options.law == VirtualConstraintControlLaw::kComputedTorque;
   if (options.law == VirtualConstraintControlLaw::kPidOnTimeReference) {
     for (int k = 0; k < 4; ++k) {
       const SemiQuadNominalPhase* nominal = &nominal_phases[k];
@@ -753,6 +798,11 @@ SemiQuadWalker::SemiQuadWalker(const SemiQuadWalkerOptions& options) : options_(
   builder.Connect(plant_->double_support_start_output_port(),
                   double_support_->double_support_start_input_port());
   builder.Connect(controller_->torque_output_port(), double_support_->single_support_torque_input_port());
+  builder.Connect(plant_->manipulator_terms_output_port(),
+                  double_support_->manipulator_terms_input_port());
+  if (options.law == VirtualConstraintControlLaw::kComputedTorque)
+    builder.Connect(plant_->manipulator_terms_output_port(),
+                    controller_->manipulator_terms_input_port());
   if (!options.motors) {
     builder.Connect(double_support_->torque_output_port(), plant_->torque_input_port());
   } else {

@@ -18,7 +18,9 @@
 #include "poincare/framework/leaf_system.h"
 #include "poincare/models/semiquad_gait.h"
 #include "poincare/models/semiquad_model.h"
+#include "poincare/systems/context_workspace.h"
 #include "poincare/systems/manipulator_dynamics.h"
+#include "poincare/systems/manipulator_terms.h"
 #include "poincare/systems/multibody/multibody_model.h"
 #include "poincare/systems/virtual_constraint.h"
 #include "poincare/systems/virtual_constraint_controller.h"
@@ -128,6 +130,15 @@ void CalcSemiQuadDoubleSupportAffineMap(const ManipulatorDynamics& dynamics,
                                         const Eigen::Ref<const Eigen::VectorXd>& v,
                                         const Eigen::Vector2d& anchor, double rate_per_sec,
                                         SemiQuadDoubleSupportAffineMap* map);
+/// The same from M, C v and G already evaluated at (q, v) (`terms`, e.g. the plant's
+/// `manipulator_terms` output; its factorization is not used: the map solves the 7 x 7
+/// system of M and the contact Jacobian), with B = `actuation_matrix` (5 x 4).
+void CalcSemiQuadDoubleSupportAffineMap(const ManipulatorTerms& terms,
+                                        const Eigen::MatrixXd& actuation_matrix,
+                                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                                        const Eigen::Ref<const Eigen::VectorXd>& v,
+                                        const Eigen::Vector2d& anchor, double rate_per_sec,
+                                        SemiQuadDoubleSupportAffineMap* map);
 
 /// The SemiQuad pinned at its stance foot, with the gait's modes.
 ///
@@ -143,6 +154,7 @@ void CalcSemiQuadDoubleSupportAffineMap(const ManipulatorDynamics& dynamics,
 /// - mode_time
 /// - rear_ground_reaction
 /// - double_support_start
+/// - manipulator_terms
 /// @endsystem
 ///
 /// - Ports: `torque` (4: tau2..tau5 on q2..q5 [N m]). `state` = (q, v) (10), `mode` (1, a
@@ -154,6 +166,14 @@ void CalcSemiQuadDoubleSupportAffineMap(const ManipulatorDynamics& dynamics,
 ///   dynamic double support; 0 in single support; NaN in the kinematic double support.
 ///   `mode_time` (1) [s]: the time since the current mode began (for references in time).
 ///   `double_support_start` (5): the pose at which the last double support began [rad].
+///   `manipulator_terms` (abstract, a ManipulatorTerms): M(q), C(q, v) v, G(q) of the
+///   5-coordinate model at the state and the LDLT factorization of M, computed once per
+///   state (it reads only the state: no feedthrough) and used by the plant's own forward
+///   dynamics (single support: v' = LDLT(M).solve(B tau - C v - G); dynamic double support:
+///   the constrained system of CalcSemiQuadDoubleSupportDynamics()), so a controller that
+///   reads it (the walker's VirtualConstraintController and SemiQuadDoubleSupportController)
+///   does not evaluate them again. In the kinematic double support the plant does not
+///   evaluate it.
 /// - State: continuous (q1..q5, v1..v5) in the coordinates of models/semiquad_model.h;
 ///   discrete group 0 = the mode; group 1 = the double support's start time, start pose
 ///   and rear-foot anchor p0 (8 numbers); group 2 = the current mode's start time [s].
@@ -189,7 +209,9 @@ class SemiQuadWalkerPlant final : public LeafSystem {
   ~SemiQuadWalkerPlant() override;
 
   const MultibodyModel& model() const { return model_; }
-  /// M, C v, G, B of the single-support model (thread-safe), for a controller.
+  /// M, C v, G, B of the single-support model as functions of (q, v) without a context
+  /// (thread-safe: they draw workspaces from a pool), for analyses and standalone
+  /// controllers. The plant itself uses a workspace per context (a scratch entry).
   const ManipulatorDynamics& manipulator_dynamics() const { return dynamics_; }
   const InputPort& torque_input_port() const { return get_input_port(0); }
   const OutputPort& state_output_port() const { return get_output_port(0); }
@@ -199,6 +221,7 @@ class SemiQuadWalkerPlant final : public LeafSystem {
   const OutputPort& mode_time_output_port() const { return get_output_port(4); }
   const OutputPort& rear_ground_reaction_output_port() const { return get_output_port(5); }
   const OutputPort& double_support_start_output_port() const { return get_output_port(6); }
+  const OutputPort& manipulator_terms_output_port() const { return get_output_port(7); }
   const SemiQuadWalkerPlantOptions& options() const { return options_; }
   /// Where phase 3 starts from rest: theta = 0.35 of (B.7) with the kinematic double
   /// support; with the dynamic one CalcSemiQuadPhase3GroundTheta() (0.352748), the nearest
@@ -222,11 +245,15 @@ class SemiQuadWalkerPlant final : public LeafSystem {
   int ReadMode(const LeafContext& context) const;
   bool InDynamicDoubleSupport(const LeafContext& context) const;
 
+  MultibodyWorkspace& Workspace(const LeafContext& context) const;
+
   MultibodyModel model_;
   ManipulatorDynamics dynamics_;
   SemiQuadWalkerPlantOptions options_;
   double phase3_start_theta_;
   Eigen::VectorXd phase3_start_;  // Phi_3(phase3_start_theta_)
+  ScratchIndex<ContextWorkspace<MultibodyWorkspace>> workspace_;
+  CacheIndex<ManipulatorTerms> terms_cache_;  // the manipulator_terms output's entry
   int vdot_cache_ = -1;  // (v', lambda): 7 numbers
 };
 
@@ -275,6 +302,7 @@ class SemiQuadNominalPhase {
 /// - mode_time
 /// - double_support_start
 /// - single_support_torque
+/// - manipulator_terms
 /// output_ports:
 /// - torque
 /// - reference
@@ -296,7 +324,9 @@ class SemiQuadNominalPhase {
 ///   lambda_x / lambda_z is made the total force's, so both feet need the same friction and
 ///   the rear foot's tangential force vanishes with its normal force.
 /// - Ports: `state` (10), `mode` (1), `mode_time` (1) [s], `double_support_start` (5) from
-///   SemiQuadWalkerPlant; `single_support_torque` (4) [N m]; `torque` (4) [N m];
+///   SemiQuadWalkerPlant; `single_support_torque` (4) [N m]; `manipulator_terms` (a
+///   ManipulatorTerms, the plant's output of that name: M, C v, G at the state, read only
+///   in the dynamic double support); `torque` (4) [N m];
 ///   `reference` (6): q_ref, q_ref' of q1..q3 in double support (NaN otherwise).
 class SemiQuadDoubleSupportController final : public LeafSystem {
  public:
@@ -310,6 +340,7 @@ class SemiQuadDoubleSupportController final : public LeafSystem {
   const InputPort& mode_time_input_port() const { return get_input_port(2); }
   const InputPort& double_support_start_input_port() const { return get_input_port(3); }
   const InputPort& single_support_torque_input_port() const { return get_input_port(4); }
+  const InputPort& manipulator_terms_input_port() const { return get_input_port(5); }
   const OutputPort& torque_output_port() const { return get_output_port(0); }
   const OutputPort& reference_output_port() const { return get_output_port(1); }
 
@@ -319,7 +350,9 @@ class SemiQuadDoubleSupportController final : public LeafSystem {
 
 
  private:
-  ManipulatorDynamics dynamics_;
+  MultibodyModel model_;  // for the ground reaction
+  Eigen::MatrixXd actuation_matrix_;
+  ScratchIndex<ContextWorkspace<MultibodyWorkspace>> workspace_;
   double duration_sec_;
   double rate_per_sec_;
   Eigen::Vector3d target_;
@@ -379,7 +412,8 @@ SemiQuadWalkerOptions MakeSemiQuadWalkerOptions(VirtualConstraintControlLaw law,
                                                 bool motors = false);
 
 /// The walker diagram: plant -> controller (state and mode) -> double-support controller
-/// -> (DC motors) -> plant (torque).
+/// -> (DC motors) -> plant (torque). With computed torque both controllers read the plant's
+/// `manipulator_terms` output, so M, C v and G are evaluated once per derivative.
 class SemiQuadWalker {
  public:
   /// @throws std::exception if options.law is kPidOnTimeReference and

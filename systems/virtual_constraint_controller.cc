@@ -117,17 +117,42 @@ VirtualConstraintController::VirtualConstraintController(std::vector<VirtualCons
     phase_time_port_ = DeclareVectorInputPort("phase_time", 1).get_index();
     depends.AndInput(phase_time_port_);
   }
+  Prerequisites torque_depends = depends;
+  if (options.manipulator_terms_input) {
+    POINCARE_THROW_UNLESS(law_ == VirtualConstraintControlLaw::kComputedTorque, kCtor,
+                          ": manipulator_terms_input is set but only computed torque reads M, "
+                          "C v and G; unset it for the PID laws.");
+    terms_port_ = DeclareAbstractInputPort("manipulator_terms", ManipulatorTerms{}).get_index();
+    torque_depends.AndInput(terms_port_);
+  }
 
   DeclareVectorOutputPort(
       "torque", m_,
       [this](const LeafContext& context, Eigen::VectorXd* u) {
         const Eigen::VectorXd& x = get_input_port(0).Eval(context);
-        CalcTorque(ReadPhase(context), ReadPhaseTime(context), x.head(n_), x.tail(n_),
-                   ReadIntegral(context),
-                   context.get_numeric_parameter(0), context.get_numeric_parameter(1),
-                   context.get_numeric_parameter(2), u);
+        const int phase = ReadPhase(context);
+        const double phase_time = ReadPhaseTime(context);
+        const Eigen::VectorXd integral = ReadIntegral(context);
+        const Eigen::VectorXd& kp = context.get_numeric_parameter(0);
+        const Eigen::VectorXd& kd = context.get_numeric_parameter(1);
+        const Eigen::VectorXd& ki = context.get_numeric_parameter(2);
+        if (terms_port_ < 0) {
+          CalcTorque(phase, phase_time, x.head(n_), x.tail(n_), integral, kp, kd, ki, u);
+          return;
+        }
+        const ManipulatorTerms& terms = get_input_port(terms_port_).Eval<ManipulatorTerms>(context);
+        POINCARE_THROW_UNLESS(terms.num_positions() == n_ && terms.mass_matrix.cols() == n_ &&
+                                  terms.bias_term.size() == n_ && terms.gravity_term.size() == n_,
+                              "VirtualConstraintController: system '", GetPathName(),
+                              "': the manipulator_terms input has M ", terms.mass_matrix.rows(),
+                              " x ", terms.mass_matrix.cols(), ", C v of dim ",
+                              terms.bias_term.size(), " and G of dim ", terms.gravity_term.size(),
+                              "; expected n = ", n_, " (connect the plant's manipulator_terms "
+                              "output).");
+        CalcTorqueFromTerms(phase, phase_time, x.head(n_), x.tail(n_), integral, kp, kd, ki,
+                            &terms, u);
       },
-      depends);
+      torque_depends);
   DeclareVectorOutputPort(
       "output", 2 * k,
       [this, k](const LeafContext& context, Eigen::VectorXd* out) {
@@ -189,6 +214,15 @@ const InputPort& VirtualConstraintController::phase_input_port() const {
                         GetPathName(), "' keeps its own phase (kOwnLogic) and has no 'phase' "
                         "input.");
   return get_input_port(1);
+}
+
+const InputPort& VirtualConstraintController::manipulator_terms_input_port() const {
+  POINCARE_THROW_UNLESS(terms_port_ >= 0,
+                        "VirtualConstraintController::manipulator_terms_input_port(): system '",
+                        GetPathName(), "' calls the plant's M, C v and G functions and has no "
+                        "'manipulator_terms' input (set "
+                        "VirtualConstraintControllerOptions::manipulator_terms_input).");
+  return get_input_port(terms_port_);
 }
 
 const InputPort& VirtualConstraintController::phase_time_input_port() const {
@@ -265,6 +299,14 @@ void VirtualConstraintController::CalcTorque(int phase, double phase_time_sec,
                                              const Eigen::Ref<const Eigen::VectorXd>& integral,
                                              const Eigen::VectorXd& kp, const Eigen::VectorXd& kd,
                                              const Eigen::VectorXd& ki, Eigen::VectorXd* u) const {
+  CalcTorqueFromTerms(phase, phase_time_sec, q, v, integral, kp, kd, ki, nullptr, u);
+}
+
+void VirtualConstraintController::CalcTorqueFromTerms(
+    int phase, double phase_time_sec, const Eigen::Ref<const Eigen::VectorXd>& q,
+    const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Ref<const Eigen::VectorXd>& integral,
+    const Eigen::VectorXd& kp, const Eigen::VectorXd& kd, const Eigen::VectorXd& ki,
+    const ManipulatorTerms* terms, Eigen::VectorXd* u) const {
   const VirtualConstraint& c = phases_.at(phase);
   if (law_ == VirtualConstraintControlLaw::kPidOnTimeReference) {
     Eigen::VectorXd q_ref, v_ref;
@@ -294,15 +336,19 @@ void VirtualConstraintController::CalcTorque(int phase, double phase_time_sec,
     *u = -(pid_maps_[phase] * pid);
     return;
   }
-  Eigen::MatrixXd M;
-  Eigen::VectorXd Cv, G;
-  plant_.calc_mass_matrix(q, &M);
-  plant_.calc_bias_term(q, v, &Cv);
-  plant_.calc_gravity_term(q, &G);
-  const Eigen::LDLT<Eigen::MatrixXd> M_ldlt(M);
+  ManipulatorTerms own;  // from the plant's functions when no terms are given
+  if (terms == nullptr) {
+    plant_.calc_mass_matrix(q, &own.mass_matrix);
+    plant_.calc_bias_term(q, v, &own.bias_term);
+    plant_.calc_gravity_term(q, &own.gravity_term);
+    own.mass_matrix_ldlt.compute(own.mass_matrix);
+    terms = &own;
+  }
+  const Eigen::LDLT<Eigen::MatrixXd>& M_ldlt = terms->mass_matrix_ldlt;
   const Eigen::MatrixXd J = S - dphi * cv.transpose();
   const Eigen::MatrixXd N = J * M_ldlt.solve(plant_.actuation_matrix);
-  const Eigen::VectorXd R = -J * M_ldlt.solve(Cv + G) - ddphi * theta_dot * theta_dot;
+  const Eigen::VectorXd R =
+      -J * M_ldlt.solve(terms->bias_term + terms->gravity_term) - ddphi * theta_dot * theta_dot;
   const Eigen::VectorXd w = -pid;  // the desired y''
   *u = N.completeOrthogonalDecomposition().solve(w - R);
 }

@@ -43,6 +43,7 @@
 #include "poincare/framework/guard.h"
 #include "poincare/framework/leaf_system.h"
 #include "poincare/systems/manipulator_dynamics.h"
+#include "poincare/systems/manipulator_terms.h"
 #include "poincare/systems/virtual_constraint.h"
 
 namespace poincare {
@@ -112,6 +113,13 @@ struct VirtualConstraintControllerOptions {
   /// (one per phase, or empty for none) [N m]; e.g. the inputs that the nominal motion
   /// takes (ReducedDynamics::CalcConstrainedMotion()).
   std::vector<std::function<void(double phase_time_sec, Eigen::VectorXd* u)>> feedforward;
+  /// kComputedTorque: read M, C v, G and the factorization of M from the abstract input
+  /// `manipulator_terms` (a ManipulatorTerms, e.g. SemiQuadWalkerPlant's or SimbodyPlant's
+  /// output of that name, evaluated at the same state) instead of calling the plant's
+  /// functions, so that plant and controller evaluate them once per derivative. The torque
+  /// is then the same to the bit as with the functions (the same M, C v, G and the same
+  /// LDLT of M). CalcTorque() without a context still calls the functions.
+  bool manipulator_terms_input = false;
 };
 
 /// A virtual-constraint controller for a plant with n coordinates and m actuators (see the
@@ -123,6 +131,7 @@ struct VirtualConstraintControllerOptions {
 /// - state
 /// - phase (only with VirtualConstraintPhaseSource::kInputPort)
 /// - phase_time (only with kPidOnTimeReference)
+/// - manipulator_terms (only with manipulator_terms_input)
 /// output_ports:
 /// - torque
 /// - output
@@ -134,6 +143,11 @@ struct VirtualConstraintControllerOptions {
 ///   the actuator inputs u) depends directly on `state` and `phase`. `output` (2(n-1): y then
 ///   y') depends directly on them too. `phase` (1) is the current phase index.
 ///   `phase_time` (1) [s]: the time since the current phase began (kPidOnTimeReference).
+///   `manipulator_terms` (abstract, a ManipulatorTerms: M (n x n), C v, G (n) at the
+///   `state` input's (q, v), with the LDLT of M; manipulator_terms_input): where computed
+///   torque takes them from; `torque` depends directly on it. Without it the `torque`
+///   port calls the ManipulatorDynamics functions (the plant's M, C v, G are then computed
+///   twice per derivative when the plant needs them too).
 ///   `reference` (2(n-1)): what the constrained coordinates are asked to follow and its
 ///   rate, (S q_ref, S v_ref): phi(theta), phi'(theta) theta' at the measured theta, or
 ///   phi(theta*(t)), phi'(theta*) theta*' for kPidOnTimeReference.
@@ -173,6 +187,8 @@ class VirtualConstraintController final : public LeafSystem {
   const OutputPort& reference_output_port() const { return get_output_port(3); }
   /// @throws std::exception unless the law is kPidOnTimeReference.
   const InputPort& phase_time_input_port() const;
+  /// @throws std::exception unless the controller was made with manipulator_terms_input.
+  const InputPort& manipulator_terms_input_port() const;
 
   /// The phase in `context` (the controller's, or a diagram's containing it).
   /// @throws std::exception if the phase input holds no valid phase index.
@@ -190,6 +206,14 @@ class VirtualConstraintController final : public LeafSystem {
                   const Eigen::VectorXd& kd, const Eigen::VectorXd& ki, Eigen::VectorXd* u) const;
 
  private:
+  // CalcTorque() with M, C v, G and the LDLT of M given (computed torque reads them).
+  void CalcTorqueFromTerms(int phase, double phase_time_sec,
+                           const Eigen::Ref<const Eigen::VectorXd>& q,
+                           const Eigen::Ref<const Eigen::VectorXd>& v,
+                           const Eigen::Ref<const Eigen::VectorXd>& integral,
+                           const Eigen::VectorXd& kp, const Eigen::VectorXd& kd,
+                           const Eigen::VectorXd& ki, const ManipulatorTerms* terms,
+                           Eigen::VectorXd* u) const;
   int ReadPhase(const LeafContext& context) const;
   // The reference (S q_ref, S v_ref) of `phase` at (q, v) and phase time.
   void CalcReference(int phase, double phase_time_sec, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -210,6 +234,7 @@ class VirtualConstraintController final : public LeafSystem {
   std::vector<ThetaReference> theta_references_;
   std::vector<std::function<void(double, Eigen::VectorXd*)>> feedforward_;
   int phase_time_port_ = -1;
+  int terms_port_ = -1;
   int integral_origin_group_ = -1;  // (phase seen, integral at its start)
 };
 

@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "poincare/framework/leaf_context.h"
 #include "poincare/framework/simulator.h"
 
 namespace poincare::diagrams {
@@ -219,6 +220,74 @@ TEST(SemiQuadWalkerTest, DynamicDoubleSupportGivesBothFeetTheSameFrictionRatio) 
       walker.get_diagram().GetSubsystemContext(walker.get_plant(), simulator.get_context()));
   EXPECT_LT((x.head(5) - walker.get_plant().phase3_start()).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_LT(x.tail(5).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+// The state of phase 3 a little off its constraint and moving, for the terms tests.
+void SetMovingPhase3State(const SemiQuadWalker& walker, Context* root) {
+  Eigen::VectorXd q(5), v(5);
+  q << 0.36, 0.12, 2.41, -0.2, 0.3;  // [rad], near the phase-3 start
+  v << 0.4, -0.3, 0.2, 0.5, -0.6;    // [rad/s], any
+  walker.get_plant().SetState(root, SemiQuadWalkerMode::kPhase3, q, v);
+}
+
+TEST(SemiQuadWalkerTest, PlantTermsAreTheModelsAndReadOnlyTheState) {
+  const SemiQuadWalker walker;
+  const SemiQuadWalkerPlant& plant = walker.get_plant();
+  auto root = walker.get_diagram().CreateDefaultContext();
+  SetMovingPhase3State(walker, root.get());
+  const Context& c = walker.get_diagram().GetSubsystemContext(plant, *root);
+  const ManipulatorTerms& terms = plant.manipulator_terms_output_port().Eval<ManipulatorTerms>(c);
+  const Eigen::VectorXd x = plant.state_output_port().Eval(c);
+  Eigen::MatrixXd M;
+  Eigen::VectorXd Cv, G;
+  plant.manipulator_dynamics().calc_mass_matrix(x.head(5), &M);
+  plant.manipulator_dynamics().calc_bias_term(x.head(5), x.tail(5), &Cv);
+  plant.manipulator_dynamics().calc_gravity_term(x.head(5), &G);
+  // The same MultibodyModel calls with another workspace: equal to the bit.
+  EXPECT_EQ(terms.mass_matrix, M);
+  EXPECT_EQ(terms.bias_term, Cv);
+  EXPECT_EQ(terms.gravity_term, G);
+  EXPECT_EQ(terms.mass_matrix_ldlt.matrixLDLT(), M.ldlt().matrixLDLT());
+  EXPECT_FALSE(plant.HasDirectFeedthrough(plant.torque_input_port().get_index(),
+                                          plant.manipulator_terms_output_port().get_index()));
+}
+
+TEST(SemiQuadWalkerTest, ControllerAndPlantShareOneEvaluationOfTheTerms) {
+  const SemiQuadWalker walker;  // computed torque
+  const SemiQuadWalkerPlant& plant = walker.get_plant();
+  const VirtualConstraintController& controller = walker.get_controller();
+  auto root = walker.get_diagram().CreateDefaultContext();
+  SetMovingPhase3State(walker, root.get());
+  Eigen::VectorXd xdot(walker.get_diagram().num_continuous_states());
+  walker.get_diagram().CalcTimeDerivatives(*root, &xdot);
+  const auto& plant_context =
+      static_cast<const LeafContext&>(walker.get_diagram().GetSubsystemContext(plant, *root));
+  ASSERT_EQ(xdot.size(), 14);  // the plant's 10, then the controller's integral
+  // One evaluation of M, C v, G (and LDLT) for the plant's v' and the controller's torque.
+  EXPECT_EQ(plant_context.cache_entry_computation_count(
+                plant.output_cache_index(plant.manipulator_terms_output_port().get_index())),
+            1);
+  // What the controller and the plant computed before they shared the terms, each from
+  // the plant's functions: the same numbers to the bit.
+  const auto& x = plant_context.get_continuous_state();
+  const Eigen::VectorXd q = x.head(5), v = x.tail(5);
+  Eigen::VectorXd u;
+  controller.CalcTorque(static_cast<int>(SemiQuadWalkerMode::kPhase3), 0.0, q, v,
+                        Eigen::VectorXd::Zero(4), Eigen::VectorXd::Constant(4, 400.0),
+                        Eigen::VectorXd::Constant(4, 40.0), Eigen::VectorXd::Zero(4), &u);
+  const Context& controller_context =
+      walker.get_diagram().GetSubsystemContext(controller, *root);
+  EXPECT_EQ(controller.torque_output_port().Eval(controller_context), u);
+  const ManipulatorDynamics& d = plant.manipulator_dynamics();
+  Eigen::MatrixXd M;
+  Eigen::VectorXd Cv, G;
+  d.calc_mass_matrix(q, &M);
+  d.calc_bias_term(q, v, &Cv);
+  d.calc_gravity_term(q, &G);
+  const Eigen::VectorXd tau = d.actuation_matrix * u;
+  const Eigen::VectorXd vdot = M.ldlt().solve(tau - Cv - G);
+  EXPECT_EQ(plant.GetMode(*root), SemiQuadWalkerMode::kPhase3);
+  EXPECT_EQ(Eigen::VectorXd(xdot.segment(5, 5)), vdot);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "poincare/framework/diagram_builder.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/simulator.h"
+#include "poincare/systems/manipulator_terms.h"
 #include "common/acrobot.h"
 #include "poincare/testing/matchers.h"
 
@@ -219,6 +220,76 @@ TEST(VirtualConstraintControllerTest, ConstructorRejectsWhatCannotWork) {
   no_mass.calc_mass_matrix = nullptr;
   EXPECT_THAT([&] { VirtualConstraintController({MakeCubicConstraint()}, no_mass); },
               ThrowsWithMessage("calc_mass_matrix is not set"));
+}
+
+// ---------------------------------------------------------------------------------------
+// M, C v and G from an input (the plant's manipulator_terms output).
+
+// The acrobot's terms at (q, v) from its functions, factored as the controller does.
+ManipulatorTerms AcrobotTerms(const ManipulatorDynamics& d, const Eigen::VectorXd& q,
+                              const Eigen::VectorXd& v) {
+  ManipulatorTerms terms;
+  d.calc_mass_matrix(q, &terms.mass_matrix);
+  d.calc_bias_term(q, v, &terms.bias_term);
+  d.calc_gravity_term(q, &terms.gravity_term);
+  terms.mass_matrix_ldlt.compute(terms.mass_matrix);
+  return terms;
+}
+
+TEST(VirtualConstraintControllerTest, TermsInputGivesTheTorqueOfTheFunctionsToTheBit) {
+  const Acrobot a;
+  VirtualConstraintControllerOptions options;
+  options.manipulator_terms_input = true;
+  ManipulatorDynamics counted = a.MakeDynamics();
+  auto calls = std::make_shared<int>(0);
+  const ManipulatorDynamics::MassMatrixFunction mass = counted.calc_mass_matrix;
+  counted.calc_mass_matrix = [mass, calls](const Eigen::Ref<const Eigen::VectorXd>& q,
+                                           Eigen::MatrixXd* M) {
+    ++*calls;
+    mass(q, M);
+  };
+  const VirtualConstraintController with_input({MakeCubicConstraint()}, counted, options);
+  const VirtualConstraintController with_functions({MakeCubicConstraint()}, a.MakeDynamics());
+  const Eigen::Vector2d q(-std::numbers::pi / 2 - 0.3, 0.4), v(0.5, -0.2);
+  auto context = with_input.CreateDefaultContext();
+  context->FixInputPortValue(0, (Eigen::Vector4d() << q, v).finished());
+  context->FixInputPortAbstractValue(with_input.manipulator_terms_input_port().get_index(),
+                                     AcrobotTerms(a.MakeDynamics(), q, v));
+  auto reference = with_functions.CreateDefaultContext();
+  reference->FixInputPortValue(0, (Eigen::Vector4d() << q, v).finished());
+  // The same M, C v, G and the same LDLT of M: the same torque, not just a close one.
+  EXPECT_THAT(with_input.torque_output_port().Eval(*context),
+              IsNear(with_functions.torque_output_port().Eval(*reference), 0.0));
+  EXPECT_EQ(*calls, 0);  // the port read the input, not the plant's functions
+  EXPECT_TRUE(with_input.HasDirectFeedthrough(
+      with_input.manipulator_terms_input_port().get_index(),
+      with_input.torque_output_port().get_index()));
+}
+
+TEST(VirtualConstraintControllerTest, TermsInputOfTheWrongSizeIsAClearError) {
+  const Acrobot a;
+  VirtualConstraintControllerOptions options;
+  options.manipulator_terms_input = true;
+  const VirtualConstraintController controller({MakeCubicConstraint()}, a.MakeDynamics(), options);
+  auto context = controller.CreateDefaultContext();
+  context->FixInputPortValue(0, Eigen::Vector4d(-1.0, 0.4, 0.5, -0.2));
+  context->FixInputPortAbstractValue(controller.manipulator_terms_input_port().get_index(),
+                                     ManipulatorTerms{});
+  EXPECT_THAT([&] { controller.torque_output_port().Eval(*context); },
+              ThrowsWithMessage("the manipulator_terms input has M 0 x 0, C v of dim 0 and G of "
+                                "dim 0; expected n = 2"));
+}
+
+TEST(VirtualConstraintControllerTest, TermsInputIsOnlyForComputedTorque) {
+  const Acrobot a;
+  VirtualConstraintControllerOptions options;
+  options.law = VirtualConstraintControlLaw::kPid;
+  options.manipulator_terms_input = true;
+  EXPECT_THAT([&] { VirtualConstraintController({MakeCubicConstraint()}, a.MakeDynamics(), options); },
+              ThrowsWithMessage("only computed torque reads M, C v and G"));
+  const VirtualConstraintController without({MakeCubicConstraint()}, a.MakeDynamics());
+  EXPECT_THAT([&] { without.manipulator_terms_input_port(); },
+              ThrowsWithMessage("has no 'manipulator_terms' input"));
 }
 
 }  // namespace

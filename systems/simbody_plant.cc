@@ -14,48 +14,6 @@ namespace poincare {
 
 namespace {
 
-// The per-context scratch of a SimbodyPlant: the model's workspace and the buffers of the
-// forward dynamics, made on first use. Held as an abstract state so that every context
-// (and every clone of one) has its own. Copying gives fresh, empty scratch: the contents
-// are never state.
-class PlantScratch {
- public:
-  struct Buffers {
-    explicit Buffers(const MultibodyModel& model)
-        : workspace(model.MakeWorkspace()),
-          tau(model.num_velocities()),
-          bias(model.num_velocities()),
-          zero(Eigen::VectorXd::Zero(model.num_velocities())) {}
-    std::unique_ptr<MultibodyWorkspace> workspace;
-    Eigen::VectorXd tau;
-    Eigen::VectorXd bias;
-    Eigen::VectorXd zero;
-    Eigen::MatrixXd M;
-    Eigen::LDLT<Eigen::MatrixXd> ldlt;
-  };
-
-  explicit PlantScratch(const MultibodyModel* model) : model_(model) {}
-  PlantScratch(const PlantScratch& other) : model_(other.model_) {}
-  PlantScratch& operator=(const PlantScratch& other) {
-    if (model_ != other.model_) {
-      model_ = other.model_;
-      buffers_.reset();
-    }
-    return *this;
-  }
-  ~PlantScratch() = default;
-
-  // The buffers of this context. Logically const: they hold no value of the context.
-  Buffers& get() const {
-    if (buffers_ == nullptr) buffers_ = std::make_unique<Buffers>(*model_);
-    return *buffers_;
-  }
-
- private:
-  const MultibodyModel* model_;
-  mutable std::unique_ptr<Buffers> buffers_;
-};
-
 std::string QuotedList(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& name : names) out += (out.empty() ? "'" : ", '") + name + "'";
@@ -79,6 +37,23 @@ const std::vector<std::string> kXyz = {"x", "y", "z"};
 
 }  // namespace
 
+// The per-context scratch of a SimbodyPlant (in a ContextWorkspace: made on first use, never
+// copied): the model's workspace and the buffers of the forward dynamics. It holds no value
+// of the context.
+struct SimbodyPlant::Scratch {
+  explicit Scratch(const MultibodyModel& model)
+      : workspace(model.MakeWorkspace()),
+        tau(model.num_velocities()),
+        bias(model.num_velocities()),
+        zero(Eigen::VectorXd::Zero(model.num_velocities())) {}
+  std::unique_ptr<MultibodyWorkspace> workspace;
+  Eigen::VectorXd tau;
+  Eigen::VectorXd bias;
+  Eigen::VectorXd zero;
+  Eigen::MatrixXd M;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+};
+
 SimbodyPlant::SimbodyPlant(MultibodyModel model, SimbodyPlantOptions options)
     : model_(std::move(model)), nq_(model_.num_positions()), nv_(model_.num_velocities()) {
   const char* fn = "SimbodyPlant::SimbodyPlant()";
@@ -98,7 +73,9 @@ SimbodyPlant::SimbodyPlant(MultibodyModel model, SimbodyPlantOptions options)
   for (int k = 0; k < num_actuators(); ++k) B_(actuated_v_index_[k], k) = 1.0;
 
   DeclareContinuousState(Eigen::VectorXd::Zero(nq_ + nv_), StateNames(model_));
-  workspace_state_ = DeclareAbstractState(PlantScratch(&model_));
+  scratch_ = DeclareScratchEntry(
+      "simbody_workspace",
+      ContextWorkspace<Scratch>([this] { return std::make_unique<Scratch>(model_); }));
   DeclareNumericParameter("reflected_rotor_inertia", Eigen::VectorXd::Zero(nv_));
 
   if (num_actuators() > 0)
@@ -151,6 +128,19 @@ SimbodyPlant::SimbodyPlant(MultibodyModel model, SimbodyPlantOptions options)
         *f = f_W;
       },
       Prerequisites::Of({Source::kContinuousState}).AndCacheEntry(forward_dynamics_cache_), kXyz);
+  DeclareAbstractOutputPort<ManipulatorTerms>(
+      "manipulator_terms", ManipulatorTerms{},
+      [this](const LeafContext& context, ManipulatorTerms* terms) {
+        POINCARE_THROW_UNLESS(nq_ == nv_, "SimbodyPlant: the manipulator_terms output of plant '",
+                              GetPathName(), "': the model has ", nq_, " positions and ", nv_,
+                              " velocities; M, C v, G in the form M v' + C v + G = tau need "
+                              "nq = nv (no 3-D floating base).");
+        const auto& x = context.get_continuous_state();
+        const Eigen::VectorXd& r =
+            context.get_numeric_parameter(reflected_rotor_inertia_parameter_index());
+        CalcManipulatorTerms(model_, GetWorkspace(context), x.head(nq_), x.tail(nv_), &r, terms);
+      },
+      Prerequisites::Of({Source::kContinuousState, Source::kParameters}));
 
   for (const SimbodyPlantPoint& point : options.points)
     AddPointOutput(point.name, point.link, point.p_LoP_L);
@@ -310,7 +300,7 @@ const LeafContext& SimbodyPlant::GetMyContext(const Context& context, const char
 }
 
 MultibodyWorkspace* SimbodyPlant::GetWorkspace(const LeafContext& context) const {
-  return context.get_abstract_state<PlantScratch>(workspace_state_).get().workspace.get();
+  return GetMutableScratch(context, scratch_).get().workspace.get();
 }
 
 Eigen::VectorXd SimbodyPlant::GetPositions(const Context& context) const {
@@ -356,7 +346,7 @@ void SimbodyPlant::CalcInputForce(const LeafContext& context, Eigen::VectorXd* t
 
 void SimbodyPlant::CalcForwardDynamicsValue(const LeafContext& context,
                                             Eigen::VectorXd* vdot) const {
-  PlantScratch::Buffers& b = context.get_abstract_state<PlantScratch>(workspace_state_).get();
+  Scratch& b = GetMutableScratch(context, scratch_).get();
   CalcInputForce(context, &b.tau);
   const auto& x = context.get_continuous_state();
   const Eigen::VectorXd& r = context.get_numeric_parameter(reflected_rotor_inertia_parameter_index());

@@ -16,6 +16,8 @@
 
 #include "poincare/framework/context.h"
 #include "poincare/framework/leaf_system.h"
+#include "poincare/systems/context_workspace.h"
+#include "poincare/systems/manipulator_terms.h"
 #include "poincare/systems/multibody/multibody_model.h"
 
 namespace poincare {
@@ -77,6 +79,7 @@ struct SimbodyPlantOptions {
 /// - v
 /// - generalized_acceleration
 /// - base_reaction_force
+/// - manipulator_terms
 /// - <point>_position (one per declared point)
 /// - <point>_velocity (one per declared point)
 /// @endsystem
@@ -92,13 +95,20 @@ struct SimbodyPlantOptions {
 ///   (dim nv) and `base_reaction_force` = f_W (dim 3, see CalcBaseReactionForce()) depend
 ///   directly on the inputs (they are computed from the forward dynamics).
 ///   `<name>_position` = p_WoP_W [m] and `<name>_velocity` = v_WP_W [m/s] (dim 3 each,
-///   elements x, y, z) for each declared point.
+///   elements x, y, z) for each declared point. `manipulator_terms` (abstract, a
+///   ManipulatorTerms; nq = nv only): M(q) + diag(reflected_rotor_inertia), C(q, v) v and
+///   G(q) at the state and the LDLT factorization of that M, computed once per state and
+///   parameter value (no feedthrough), for a controller on this plant
+///   (VirtualConstraintController with manipulator_terms_input) so that it does not
+///   evaluate them again. The forward dynamics do not use it (they call Simbody's O(n)
+///   forward dynamics, or, with reflected inertias, the inverse dynamics for C v + G in one
+///   call), so v' computed from it differs from `generalized_acceleration` in the last bits.
 /// - State: continuous x = (q, v), elements named by the model's position_names() then
 ///   velocity_names(), a velocity name getting the suffix "_dot" when it equals a position
 ///   name (then v_i = dq_i/dt: "q2" and "q2_dot"). Default: zero (set it with
-///   set_default_positions() and set_default_velocities() before making contexts). One
-///   abstract state holds the context's scratch workspace (not a physical state; copying a
-///   context makes a fresh workspace).
+///   set_default_positions() and set_default_velocities() before making contexts). No
+///   abstract state: the Simbody workspace is a scratch entry of each context (made on its
+///   first use; a copy of a context gets a fresh one).
 /// - Parameters: `reflected_rotor_inertia` (dim nv) [kg m^2 or kg], added to the diagonal of
 ///   M; default from the options and AddReflectedRotorInertia(), zero elsewhere. A sweep may
 ///   change it in a context (LeafContext::SetNumericParameter()).
@@ -204,6 +214,8 @@ class SimbodyPlant final : public LeafSystem {
   const OutputPort& v_output_port() const { return get_output_port(2); }
   const OutputPort& generalized_acceleration_output_port() const { return get_output_port(3); }
   const OutputPort& base_reaction_force_output_port() const { return get_output_port(4); }
+  /// M, C v, G and the LDLT of M (see the class comment).
+  const OutputPort& manipulator_terms_output_port() const { return get_output_port(5); }
   /// The outputs of a declared point, O(number of points).
   /// @throws std::exception if no point has this name (the message lists them).
   const OutputPort& GetPointPositionOutputPort(const std::string& point) const;
@@ -266,6 +278,7 @@ class SimbodyPlant final : public LeafSystem {
                              Eigen::VectorXd* derivatives) const final;
   void SetDefaultState(LeafContext* context) const final;
 
+  struct Scratch;  // the Simbody workspace and the forward dynamics' buffers
   const LeafContext& GetMyContext(const Context& context, const char* function) const;
   MultibodyWorkspace* GetWorkspace(const LeafContext& context) const;
   void CalcForwardDynamicsValue(const LeafContext& context, Eigen::VectorXd* vdot) const;
@@ -282,7 +295,7 @@ class SimbodyPlant final : public LeafSystem {
   Eigen::MatrixXd B_;
   int actuation_port_{-1};
   int applied_port_{-1};
-  int workspace_state_{-1};
+  ScratchIndex<ContextWorkspace<Scratch>> scratch_;
   int forward_dynamics_cache_{-1};
   std::vector<SimbodyPlantPoint> points_;
   std::vector<int> point_output_;  // index of each point's position output

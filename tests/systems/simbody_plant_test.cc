@@ -20,6 +20,7 @@
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/simulator.h"
 #include "poincare/systems/constant.h"
+#include "poincare/systems/manipulator_terms.h"
 #include "poincare/testing/matchers.h"
 #include "poincare/tests/systems/simbody_plant_test_models.h"
 
@@ -263,6 +264,38 @@ TEST(SimbodyPlantTest, QueriesAcceptTheRootContextOfADiagram) {
   EXPECT_THAT(plant->GetPositions(*root), IsNear(ChainQ(), 0.0));
   const Context& mine = diagram->GetSubsystemContext(*plant, *root);
   EXPECT_THAT(plant->EvalForwardDynamics(*root), IsNear(plant->EvalForwardDynamics(mine), 0.0));
+}
+
+// ---------------------------------------------------------------------------------------
+// The manipulator_terms output.
+
+TEST(SimbodyPlantTest, ManipulatorTermsAreTheMassMatrixBiasAndGravityWithReflectedInertia) {
+  SimbodyPlantOptions options = ActuatedChainOptions();
+  options.reflected_rotor_inertias = {{"q2", 0.05}, {"q4", 0.02}};  // [kg m^2]
+  const SimbodyPlant plant(MultibodyModel(MakeTable31Chain()), options);
+  auto context = plant.CreateDefaultContext();
+  plant.SetPositions(context.get(), ChainQ());
+  plant.SetVelocities(context.get(), ChainV());
+  context->FixInputPortValue(0, Eigen::Vector4d(1.0, -2.0, 3.0, 0.5));
+  const ManipulatorTerms& terms =
+      plant.manipulator_terms_output_port().Eval<ManipulatorTerms>(*context);
+  Eigen::MatrixXd M;
+  Eigen::VectorXd Cv, G, tau;
+  plant.CalcMassMatrix(*context, &M);
+  plant.CalcBiasTerm(*context, &Cv);
+  plant.CalcGravityTerm(*context, &G);
+  // The same model calls: equal to the bit, M with the reflected inertias on its diagonal.
+  EXPECT_EQ(terms.mass_matrix, M);
+  EXPECT_EQ(terms.bias_term, Cv);
+  EXPECT_EQ(terms.gravity_term, G);
+  // Its factorization gives the plant's v' (computed with C v + G in one inverse-dynamics
+  // call, so to rounding: |v'| ~ 10..100, 1e-12 relative).
+  plant.CalcGeneralizedForce(*context, &tau);
+  const Eigen::VectorXd vdot = terms.mass_matrix_ldlt.solve(tau - Cv - G);
+  EXPECT_THAT(vdot, IsNear(plant.EvalForwardDynamics(*context), 1e-10));
+  for (int input = 0; input < plant.num_input_ports(); ++input)
+    EXPECT_FALSE(
+        plant.HasDirectFeedthrough(input, plant.manipulator_terms_output_port().get_index()));
 }
 
 // ---------------------------------------------------------------------------------------

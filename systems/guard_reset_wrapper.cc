@@ -33,7 +33,9 @@ GuardResetWrapper::GuardResetWrapper(std::unique_ptr<LeafSystem> wrapped,
     DeclareVectorInputPort(port.get_name(), port.size(), port.element_names());
     all_inputs_.push_back(i);
   }
-  inner_index_ = DeclareAbstractState(InnerContext(wrapped_->CreateDefaultContext()));
+  inner_ = DeclareScratchEntry("wrapped_context", ContextWorkspace<Context>([this] {
+                                 return wrapped_->CreateDefaultContext();
+                               }));
   for (int j = 0; j < wrapped_->num_output_ports(); ++j) {
     const OutputPort& port = wrapped_->get_output_port(j);
     POINCARE_THROW_UNLESS(port.get_data_type() == PortDataType::kVector, function, ": ",
@@ -63,8 +65,7 @@ GuardResetWrapper::GuardResetWrapper(std::unique_ptr<LeafSystem> wrapped,
 GuardResetWrapper::~GuardResetWrapper() = default;
 
 LeafContext& GuardResetWrapper::Sync(const LeafContext& c, const std::vector<int>& inputs) const {
-  // The abstract value is const, but the context it points to is the wrapper's scratch.
-  Context& inner = *c.get_abstract_state<InnerContext>(inner_index_).context;
+  Context& inner = GetMutableScratch(c, inner_).get();
   auto& leaf = static_cast<LeafContext&>(inner);
   if (leaf.get_time() != c.get_time()) leaf.SetTime(c.get_time());
   leaf.SetContinuousState(c.get_continuous_state());

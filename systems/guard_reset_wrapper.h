@@ -15,6 +15,7 @@
 #include "poincare/framework/guard.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/leaf_system.h"
+#include "poincare/systems/context_workspace.h"
 
 namespace poincare {
 
@@ -32,17 +33,18 @@ namespace poincare {
 /// - Ports: every input and output of the wrapped system, in the same order, with the same
 ///   names, sizes and element names. An output depends directly on exactly the inputs it
 ///   depends on in the wrapped system (so algebraic-loop checks are unchanged).
-/// - State: the wrapped system's continuous state (same size, names and default). One
-///   abstract state holds the wrapped system's own context (see Design).
+/// - State: the wrapped system's continuous state (same size, names and default); no
+///   abstract state (the wrapped system's own context is a scratch entry, see Design).
 /// - Parameters: the wrapped system's numeric parameters, same names and defaults.
 /// - Guards: the ones given to the constructor, on the wrapper's context: a guard function
 ///   reads the (wrapped) continuous state, time, parameters, inputs and, through this
 ///   wrapper's output ports, the wrapped outputs; a reset changes the continuous state.
 ///
 /// Design. The wrapped system computes its derivatives and outputs from a context of its
-/// own type, so the wrapper owns one such context per wrapper context, held in the
-/// wrapper's abstract state (cloned with it, so contexts of one wrapper stay independent
-/// and usable from different threads). Before each derivative or output evaluation the
+/// own type, so the wrapper owns one such context per wrapper context, held in a scratch
+/// entry of the wrapper's context (made on its first use; a clone of the wrapper's context
+/// gets its own, so contexts of one wrapper stay independent and usable from different
+/// threads, one thread per context, with no lock). Before each derivative or output evaluation the
 /// wrapper copies into it the time, the continuous state, the parameters and the values of
 /// the inputs that evaluation may read (for an output: only those it feeds through), then
 /// evaluates the wrapped system. Cost per evaluation: O(n_x + n_p + n_u) copies and the
@@ -73,24 +75,13 @@ class GuardResetWrapper final : public LeafSystem {
   void set_default_state(const Eigen::VectorXd& x) { set_default_continuous_state(x); }
 
  private:
-  struct InnerContext {
-    InnerContext() = default;
-    explicit InnerContext(std::unique_ptr<Context> c) : context(std::move(c)) {}
-    InnerContext(const InnerContext& other)
-        : context(other.context ? other.context->Clone() : nullptr) {}
-    InnerContext& operator=(const InnerContext& other) {
-      if (this != &other) context = other.context ? other.context->Clone() : nullptr;
-      return *this;
-    }
-    std::unique_ptr<Context> context;
-  };
   // Copies time, state, parameters and the listed inputs into the inner context.
   LeafContext& Sync(const LeafContext& context, const std::vector<int>& inputs) const;
   void DoCalcTimeDerivatives(const LeafContext& context, Eigen::VectorXd* xdot) const final;
 
   std::unique_ptr<LeafSystem> wrapped_;
   std::vector<int> all_inputs_;
-  int inner_index_ = -1;
+  ScratchIndex<ContextWorkspace<Context>> inner_;
 };
 
 }  // namespace poincare

@@ -157,6 +157,21 @@ TEST(GuardResetWrapperTest, ClonedContextsAreIndependent) {
   EXPECT_EQ(ball->GetOutputPort("state").Eval(*a)[0], 1.0);
 }
 
+TEST(GuardResetWrapperTest, TheWrappedContextIsScratchNotState) {
+  // The wrapped system's context is a per-context workspace, not state: the wrapper has no
+  // abstract state, so it is itself purely continuous and can be wrapped again.
+  auto ball = MakeBouncingBall(1.0);
+  EXPECT_EQ(ball->num_abstract_states(), 0);
+  GuardResetWrapper outer(
+      std::make_unique<GuardResetWrapper>(std::make_unique<FreeFall>(),
+                                          std::vector<GuardResetWrapper::GuardSpec>{}),
+      {});
+  auto context = outer.CreateDefaultContext();
+  Eigen::VectorXd xdot(2);
+  outer.CalcTimeDerivatives(*context, &xdot);
+  EXPECT_THAT(xdot, IsNear(Eigen::Vector2d(0.0, -9.81), 0.0));  // (x', v') = (v, -g) at rest
+}
+
 TEST(GuardResetWrapperTest, WorksInsideADiagram) {
   DiagramBuilder builder;
   auto* ball = builder.AddNamedSystem("ball", MakeBouncingBall(1.0));
@@ -167,11 +182,20 @@ TEST(GuardResetWrapperTest, WorksInsideADiagram) {
   EXPECT_EQ(simulator.AdvanceTo(5.0).reason(), SimulatorStatus::Reason::kReachedGuard);
 }
 
+// A continuous system that also keeps an abstract state (a log, a flag).
+class WithAbstractState final : public LeafSystem {
+ public:
+  WithAbstractState() {
+    DeclareContinuousState(1);
+    DeclareAbstractState(0);
+  }
+};
+
 TEST(GuardResetWrapperTest, RejectsSystemsThatAreNotPurelyContinuous) {
-  auto hybrid = std::make_unique<GuardResetWrapper>(std::make_unique<FreeFall>(),
-                                                    std::vector<GuardResetWrapper::GuardSpec>{});
-  EXPECT_THAT([&] { GuardResetWrapper twice(std::move(hybrid), {}); },
+  EXPECT_THAT([] { GuardResetWrapper wrapper(std::make_unique<WithAbstractState>(), {}); },
               ThrowsWithMessage("has 0 discrete-state groups, 1 abstract states, 0 guards"));
+  EXPECT_THAT([] { GuardResetWrapper twice(MakeBouncingBall(1.0), {}); },
+              ThrowsWithMessage("has 0 discrete-state groups, 0 abstract states, 1 guards"));
   EXPECT_THAT([] { GuardResetWrapper none(nullptr, {}); },
               ThrowsWithMessage("the wrapped system is null"));
 }

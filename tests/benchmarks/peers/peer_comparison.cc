@@ -326,8 +326,8 @@ int RunLimitCycle(const Args& args) {
 // ------------------------------------------------------------------------------------------
 // The SemiQuad walker with a bare MultibodyModel loop: the same plant modes, switching
 // surfaces and relabelling, and the same computed-torque law on the same virtual constraints,
-// with M, C v and G computed once per derivative (the diagram's controller and plant each
-// compute them).
+// with M, C v and G computed once per derivative (as the diagram does: its controllers read
+// the plant's manipulator_terms output).
 class BareWalker {
  public:
   BareWalker(const diagrams::SemiQuadWalkerOptions& o, const diagrams::SemiQuadWalkerPlant& path,

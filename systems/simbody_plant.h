@@ -275,7 +275,7 @@ class SimbodyPlant final : public LeafSystem {
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& context,
-                             Eigen::VectorXd* derivatives) const final;
+                             DerivativeOutput* derivatives) const final;
   void SetDefaultState(LeafContext* context) const final;
 
   struct Scratch;  // the Simbody workspace and the forward dynamics' buffers

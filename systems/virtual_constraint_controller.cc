@@ -354,7 +354,7 @@ void VirtualConstraintController::CalcTorqueFromTerms(
 }
 
 void VirtualConstraintController::DoCalcTimeDerivatives(const LeafContext& context,
-                                                        Eigen::VectorXd* derivatives) const {
+                                                        DerivativeOutput* derivatives) const {
   const Eigen::VectorXd& x = get_input_port(0).Eval(context);
   const int phase = ReadPhase(context);
   if (law_ == VirtualConstraintControlLaw::kPidOnTimeReference) {

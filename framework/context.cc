@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "poincare/framework/diagram_context.h"
+#include "poincare/framework/evaluation_plan.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/system.h"
 
@@ -20,6 +21,11 @@ std::atomic<bool>& DefaultCaching() {
   return enabled;
 }
 }  // namespace
+
+namespace internal {
+ContextRoot::ContextRoot() = default;
+ContextRoot::~ContextRoot() = default;
+}  // namespace internal
 
 Context::Context(const System* system)
     : system_(system),
@@ -38,6 +44,7 @@ void Context::BecomeRoot() {
   if (root_ != nullptr) {
     root->time_sec = root_->time_sec;
     root->caching = root_->caching;
+    root->use_plan = root_->use_plan;
   } else if (!leaves_.empty() && leaves_[0] != this && leaves_[0]->root_ != nullptr) {
     root->time_sec = leaves_[0]->root_->time_sec;
   }
@@ -56,6 +63,12 @@ void Context::BecomeRoot() {
 
 void Context::ResolveLeafInputs() {
   for (LeafContext* leaf : leaves_) leaf->ResolveInputs();
+}
+
+const internal::DerivativePlan* Context::GetDerivativePlan() const {
+  if (parent_ != nullptr || !root_->use_plan) return nullptr;
+  if (root_->plan == nullptr) root_->plan = std::make_unique<internal::DerivativePlan>(*this);
+  return root_->plan.get();
 }
 
 void Context::ResolveInput(int index, bool honor_fixed, internal::InputSlot* slot) const {
@@ -91,6 +104,7 @@ std::unique_ptr<Context> Context::Clone() const {
   std::unique_ptr<Context> copy = system_->CreateDefaultContext();
   copy->SetFrom(*this);
   copy->set_caching_enabled(is_caching_enabled());
+  copy->set_evaluation_plan_enabled(is_evaluation_plan_enabled());
   return copy;
 }
 

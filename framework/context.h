@@ -49,16 +49,23 @@ class DiagramContext;
 
 namespace internal {
 
+class DerivativePlan;
+
 // Whole-tree sources with an epoch in the root (bit positions in a CacheSlot's mask).
 enum EpochKind : int { kEpochTime = 0, kEpochContinuous = 1, kEpochEverything = 2, kNumEpochs = 3 };
 
 // What the root of a context tree owns for all its contexts.
 struct ContextRoot {
+  ContextRoot();
+  ~ContextRoot();
   double time_sec = 0.0;
   Eigen::VectorXd xc;  // the continuous state of every leaf, in leaf order
   std::uint64_t clock = 1;
   std::uint64_t epoch[kNumEpochs] = {1, 1, 1};
   bool caching = true;
+  bool use_plan = true;  // Diagram::CalcTimeDerivatives() runs `plan` on this root
+  // Made on first use; dropped when inputs are re-resolved (it holds their slots).
+  std::unique_ptr<DerivativePlan> plan;
   void Bump(int kind) { epoch[kind] = ++clock; }
   std::uint64_t Latest(std::uint32_t mask) const {
     std::uint64_t latest = 0;
@@ -158,6 +165,16 @@ class Context {
   static void set_default_caching_enabled(bool enabled);
   static bool default_caching_enabled();
 
+  /// On (the default) or off for the whole context tree: with it on, a diagram's time
+  /// derivatives run the root's flattened evaluation plan (docs/architecture.md,
+  /// "Diagrams"); off, each leaf's derivatives evaluate their inputs on demand. Results are
+  /// the same to the bit either way (the switch is for tests and measurements).
+  void set_evaluation_plan_enabled(bool enabled) { root_->use_plan = enabled; }
+  bool is_evaluation_plan_enabled() const { return root_->use_plan; }
+  /// The flattened plan for all time derivatives of this root context (made on first use),
+  /// or null if this is not a root or the plan is off.
+  const internal::DerivativePlan* GetDerivativePlan() const;
+
   /// The leaf contexts under this context, in GetLeafSystems() order (a leaf: itself).
   int num_leaf_contexts() const { return static_cast<int>(leaves_.size()); }
   const LeafContext& get_leaf_context(int k) const { return *leaves_[k]; }
@@ -226,6 +243,7 @@ class Context {
  private:
   friend class DiagramContext;
   friend class LeafContext;
+  friend class internal::DerivativePlan;
   [[noreturn]] void ThrowUnconnectedInput(int index) const;
   const Eigen::VectorXd& EvalVectorInputSlow(int index) const;
 

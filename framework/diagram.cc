@@ -3,6 +3,7 @@
 #include <functional>
 
 #include "poincare/framework/diagram_context.h"
+#include "poincare/framework/evaluation_plan.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/leaf_system.h"
 
@@ -148,6 +149,10 @@ void Diagram::DispatchSetDefaultContext(Context* context) const {
 
 void Diagram::DispatchCalcTimeDerivatives(const Context& context,
                                           DerivativeOutput* derivatives) const {
+  if (const internal::DerivativePlan* plan = context.GetDerivativePlan()) {
+    plan->Run(derivatives->data());
+    return;
+  }
   int k = 0;
   try {  // one handler for the loop: a handler per leaf costs inlining in the hot path
     for (; k < static_cast<int>(leaves_.size()); ++k) {

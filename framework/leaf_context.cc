@@ -3,6 +3,7 @@
 #include <bit>
 
 #include "poincare/framework/diagram_context.h"
+#include "poincare/framework/evaluation_plan.h"
 
 namespace poincare {
 
@@ -174,7 +175,10 @@ void LeafContext::ComputeEntry(int cache_index) const {
   internal::CacheSlot& value = cache_[cache_index];
   // Stamped before the calculation: a source changed during it leaves the entry stale.
   const std::uint64_t stamp = root_data().clock;
-  if (entry.data_type == PortDataType::kVector) {
+  if (entry.kernel != nullptr) {
+    internal::KernelInputs inputs(*this, &entry.prerequisites);
+    entry.kernel(*leaf_system_, *this, inputs.data(), value.vector.data());
+  } else if (entry.data_type == PortDataType::kVector) {
     entry.calc_vector(*this, &value.vector);
     POINCARE_THROW_UNLESS(value.vector.size() == entry.size, "LeafSystem: the calc function of ",
                           entry.name, " of system '", leaf_system_->GetPathName(),
@@ -212,6 +216,7 @@ void LeafContext::ResolveOutput(int port, internal::InputSlot* slot) const {
 }
 
 void LeafContext::ResolveInput(int index) {
+  root_data().plan.reset();  // it holds what the slots held
   input_slots_[index] = {};
   Context::ResolveInput(index, true, &input_slots_[index]);
 }

@@ -126,6 +126,7 @@ class LeafContext final : public Context {
   [[noreturn]] void ThrowNoParameter(int index) const;
 
   friend class Context;
+  friend class internal::DerivativePlan;
   const LeafSystem* leaf_system_;
   const LeafSystem::Dependents* dependents_;
   StateView xc_{nullptr, 0};
@@ -135,5 +136,36 @@ class LeafContext final : public Context {
   mutable std::vector<internal::CacheSlot> cache_;
   std::vector<std::unique_ptr<AbstractValue>> scratch_;
 };
+
+namespace internal {
+// The input values a VectorKernel receives: for each input port of the context's system,
+// the elements of the vector input if `prerequisites` lists it (every vector input when
+// null), else null. Evaluating them is what a calc function's Eval() calls would do.
+class KernelInputs {
+ public:
+  KernelInputs(const LeafContext& context, const Prerequisites* prerequisites) {
+    const LeafSystem& system = context.get_leaf_system();
+    const int n = system.num_input_ports();
+    if (n > kInline) {
+      heap_.resize(n);
+      values_ = heap_.data();
+    }
+    for (int i = 0; i < n; ++i) {
+      const bool reads = system.get_input_port(i).get_data_type() == PortDataType::kVector &&
+                         (prerequisites == nullptr || prerequisites->depends_on_input(i));
+      values_[i] = reads ? context.EvalVectorInput(i).data() : nullptr;
+    }
+  }
+  KernelInputs(const KernelInputs&) = delete;
+  KernelInputs& operator=(const KernelInputs&) = delete;
+  const double* const* data() const { return values_; }
+
+ private:
+  static constexpr int kInline = 8;
+  const double* inline_[kInline] = {};
+  std::vector<const double*> heap_;
+  const double** values_ = inline_;
+};
+}  // namespace internal
 
 }  // namespace poincare

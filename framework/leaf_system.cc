@@ -67,6 +67,23 @@ OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size, Vect
   POINCARE_THROW_UNLESS(static_cast<bool>(calc), "LeafSystem::DeclareVectorOutputPort(): ",
                         "output port '", name, "' of system '", GetPathName(),
                         "' has no calc function.");
+  return AddVectorOutputPort(std::move(name), size, std::move(calc), nullptr,
+                             std::move(prerequisites), std::move(element_names));
+}
+
+OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size, VectorKernel kernel,
+                                                Prerequisites prerequisites,
+                                                std::vector<std::string> element_names) {
+  POINCARE_THROW_UNLESS(kernel != nullptr, "LeafSystem::DeclareVectorOutputPort(): ",
+                        "output port '", name, "' of system '", GetPathName(),
+                        "' has no kernel.");
+  return AddVectorOutputPort(std::move(name), size, {}, kernel, std::move(prerequisites),
+                             std::move(element_names));
+}
+
+OutputPort& LeafSystem::AddVectorOutputPort(std::string name, int size, VectorCalc calc,
+                                            VectorKernel kernel, Prerequisites prerequisites,
+                                            std::vector<std::string> element_names) {
   OutputPort& port = AddOutputPort(name, PortDataType::kVector, size, std::move(element_names),
                                    nullptr);
   auto entry = std::make_unique<CacheEntryDeclaration>();
@@ -75,9 +92,17 @@ OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size, Vect
   entry->data_type = PortDataType::kVector;
   entry->size = size;
   entry->calc_vector = std::move(calc);
+  entry->kernel = kernel;
   entry->output_port_index = port.get_index();
   output_cache_index_.push_back(AddCacheEntry(std::move(entry)));
   return port;
+}
+
+void LeafSystem::DeclareDerivativeKernel(VectorKernel kernel) {
+  CheckNotFinalized("DeclareDerivativeKernel()");
+  POINCARE_THROW_UNLESS(kernel != nullptr, "LeafSystem::DeclareDerivativeKernel(): system '",
+                        GetPathName(), "': the kernel is null.");
+  derivative_kernel_ = kernel;
 }
 
 OutputPort& LeafSystem::DeclareAbstractOutputPortErased(
@@ -225,7 +250,13 @@ void LeafSystem::set_default_numeric_parameter(int index, const Eigen::VectorXd&
   default_params_[index] = value;
 }
 
-void LeafSystem::DoCalcTimeDerivatives(const LeafContext&, DerivativeOutput* derivatives) const {
+void LeafSystem::DoCalcTimeDerivatives(const LeafContext& context,
+                                       DerivativeOutput* derivatives) const {
+  if (derivative_kernel_ != nullptr) {
+    internal::KernelInputs inputs(context, nullptr);
+    derivative_kernel_(*this, context, inputs.data(), derivatives->data());
+    return;
+  }
   POINCARE_THROW_UNLESS(derivatives->size() == 0, "LeafSystem: system '", GetPathName(),
                         "' declares ", derivatives->size(),
                         " continuous states but does not override DoCalcTimeDerivatives().");

@@ -27,6 +27,9 @@
 namespace poincare {
 
 class LeafContext;
+namespace internal {
+class DerivativePlan;
+}  // namespace internal
 
 /// A periodic discrete update: at t = offset + k * period, the discrete state becomes
 /// update(context) (all updates due at one time read the same pre-update context).
@@ -38,6 +41,15 @@ struct PeriodicDiscreteUpdate {
   std::function<void(const LeafContext& context, std::vector<Eigen::VectorXd>* next)> update;
 };
 
+/// A plain function that computes a vector value of `system` in `context`: an output, a
+/// cache entry or the time derivatives. `inputs[i]` points at the elements of vector input
+/// i if the value reads it (its prerequisites list it; the derivatives read every vector
+/// input) and is null otherwise; `out` has the value's declared size. Being a function
+/// pointer rather than a std::function, it is what a diagram's evaluation plan calls
+/// directly (docs/architecture.md, "Diagrams").
+using VectorKernel = void (*)(const LeafSystem& system, const LeafContext& context,
+                              const double* const* inputs, double* out);
+
 /// A cached computation of a leaf system (outputs are cache entries too).
 struct CacheEntryDeclaration {
   std::string name;
@@ -47,7 +59,8 @@ struct CacheEntryDeclaration {
   std::unique_ptr<AbstractValue> model_value;
   std::function<void(const LeafContext&, Eigen::VectorXd*)> calc_vector;
   std::function<void(const LeafContext&, AbstractValue*)> calc_abstract;
-  int output_port_index = -1;  ///< The output port this entry serves, or -1.
+  VectorKernel kernel = nullptr;  ///< Computes the vector value instead of calc_vector.
+  int output_port_index = -1;     ///< The output port this entry serves, or -1.
 };
 
 namespace internal {
@@ -103,6 +116,10 @@ class LeafSystem : public System {
   bool HasDirectFeedthrough(int input_port, int output_port) const final;
   void GetLeafSystems(std::vector<const LeafSystem*>* leaves) const final;
 
+  /// The kernel that computes the time derivatives (DeclareDerivativeKernel()), or null if
+  /// DoCalcTimeDerivatives() does.
+  VectorKernel derivative_kernel() const { return derivative_kernel_; }
+
   // Used by LeafContext.
   int num_cache_entries() const { return static_cast<int>(cache_entries_.size()); }
   const CacheEntryDeclaration& get_cache_entry(int index) const { return *cache_entries_[index]; }
@@ -139,6 +156,11 @@ class LeafSystem : public System {
   /// @param prerequisites what the output reads; Prerequisites::All() (the default)
   ///        implies direct feedthrough from every input.
   OutputPort& DeclareVectorOutputPort(std::string name, int size, VectorCalc calc,
+                                      Prerequisites prerequisites = Prerequisites::All(),
+                                      std::vector<std::string> element_names = {});
+  /// Declares a vector output computed by `kernel` (see VectorKernel), which receives the
+  /// inputs `prerequisites` lists. Same caching as a calc function, without type erasure.
+  OutputPort& DeclareVectorOutputPort(std::string name, int size, VectorKernel kernel,
                                       Prerequisites prerequisites = Prerequisites::All(),
                                       std::vector<std::string> element_names = {});
   template <typename T>
@@ -217,7 +239,14 @@ class LeafSystem : public System {
   void set_default_discrete_state(int group, const Eigen::VectorXd& value);
   void set_default_numeric_parameter(int index, const Eigen::VectorXd& value);
 
-  /// Computes xdot. The default has no continuous state.
+  /// Declares that `kernel` computes the time derivatives from the context and every vector
+  /// input (which it receives evaluated). The default DoCalcTimeDerivatives() calls it, and
+  /// a diagram's evaluation plan calls it directly; a system that declares one does not
+  /// override DoCalcTimeDerivatives().
+  void DeclareDerivativeKernel(VectorKernel kernel);
+
+  /// Computes xdot. The default calls the derivative kernel if one was declared; otherwise
+  /// the system must have no continuous state.
   /// @param[out] derivatives a view of num_continuous_states() elements, written in place
   ///        (see derivative_output.h); it cannot be resized.
   virtual void DoCalcTimeDerivatives(const LeafContext& context,
@@ -240,10 +269,14 @@ class LeafSystem : public System {
 
  private:
   friend class Diagram;  // calls DoCalcTimeDerivatives() on its leaves without re-validation
+  friend class internal::DerivativePlan;  // likewise
   std::unique_ptr<Context> DispatchCreateDefaultContext() const final;
   void DispatchSetDefaultContext(Context* context) const final;
   void DispatchCalcTimeDerivatives(const Context& context,
                                    DerivativeOutput* derivatives) const final;
+  OutputPort& AddVectorOutputPort(std::string name, int size, VectorCalc calc,
+                                  VectorKernel kernel, Prerequisites prerequisites,
+                                  std::vector<std::string> element_names);
   OutputPort& DeclareAbstractOutputPortErased(
       std::string name, std::unique_ptr<AbstractValue> model,
       std::function<void(const LeafContext&, AbstractValue*)> calc, Prerequisites prereqs);
@@ -272,6 +305,7 @@ class LeafSystem : public System {
   mutable std::once_flag dependents_once_;
   mutable Dependents dependents_;
   mutable bool finalized_ = false;
+  VectorKernel derivative_kernel_ = nullptr;
 };
 
 }  // namespace poincare

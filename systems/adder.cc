@@ -14,9 +14,15 @@ Adder::Adder(int num_inputs, int size) {
   for (int i = 0; i < num_inputs; ++i) DeclareVectorInputPort(internal::StrCat("u", i), size);
   DeclareVectorOutputPort(
       "sum", size,
-      [this](const LeafContext& context, Eigen::VectorXd* sum) {
-        sum->setZero();
-        for (int i = 0; i < num_input_ports(); ++i) *sum += get_input_port(i).Eval(context);
+      [](const LeafSystem& system, const LeafContext&, const double* const* inputs,
+         double* sum) {
+        // From zero, the inputs in order (as sum = 0; sum += u_i).
+        const int n = system.num_input_ports(), size = system.get_output_port(0).size();
+        for (int k = 0; k < size; ++k) {
+          double s = 0.0;
+          for (int i = 0; i < n; ++i) s += inputs[i][k];
+          sum[k] = s;
+        }
       },
       Prerequisites::Of({Source::kAllInputs}));
 }

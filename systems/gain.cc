@@ -5,6 +5,7 @@
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/systems/context_lookup.h"
+#include "poincare/systems/matrix_vector_product.h"
 
 namespace poincare {
 
@@ -17,8 +18,11 @@ Gain::Gain(double k, int size) : is_scalar_(true), rows_(size), cols_(size) {
   DeclareVectorInputPort("u", size);
   DeclareVectorOutputPort(
       "y", size,
-      [this](const LeafContext& context, Eigen::VectorXd* y) {
-        *y = context.get_numeric_parameter(0)[0] * get_input_port(0).Eval(context);
+      [](const LeafSystem& system, const LeafContext& context, const double* const* inputs,
+         double* y) {
+        const double k = context.get_numeric_parameter(0)[0];
+        const int size = system.get_output_port(0).size();
+        for (int i = 0; i < size; ++i) y[i] = k * inputs[0][i];
       },
       Prerequisites::Of({Source::kParameters}).AndInput(0));
 }
@@ -35,10 +39,12 @@ Gain::Gain(const Eigen::MatrixXd& K)
   DeclareVectorInputPort("u", cols_);
   DeclareVectorOutputPort(
       "y", rows_,
-      [this](const LeafContext& context, Eigen::VectorXd* y) {
-        const Eigen::Map<const Eigen::MatrixXd> gain(context.get_numeric_parameter(0).data(),
-                                                     rows_, cols_);
-        *y = gain * get_input_port(0).Eval(context);
+      [](const LeafSystem& system, const LeafContext& context, const double* const* inputs,
+         double* y) {
+        const auto& self = static_cast<const Gain&>(system);
+        // Summed as Eigen's y = K u was.
+        internal::MultiplyAsEigen(context.get_numeric_parameter(0).data(), self.rows_,
+                                  self.cols_, inputs[0], false, y);
       },
       Prerequisites::Of({Source::kParameters}).AndInput(0));
 }

@@ -29,8 +29,15 @@ IntegratorSystem::IntegratorSystem(const Eigen::VectorXd& initial_value) {
   DeclareVectorInputPort("u", n);
   DeclareVectorOutputPort(
       "y", n,
-      [](const LeafContext& context, Eigen::VectorXd* y) { *y = context.get_continuous_state(); },
+      [](const LeafSystem& system, const LeafContext& context, const double* const*, double* y) {
+        const double* x = context.get_continuous_state().data();
+        for (int i = 0; i < system.num_continuous_states(); ++i) y[i] = x[i];
+      },
       Prerequisites::Of({Source::kContinuousState}));
+  DeclareDerivativeKernel(
+      [](const LeafSystem& system, const LeafContext&, const double* const* inputs, double* xdot) {
+        for (int i = 0; i < system.num_continuous_states(); ++i) xdot[i] = inputs[0][i];
+      });
 }
 
 void IntegratorSystem::set_default_integral_value(const Eigen::VectorXd& value) {
@@ -49,11 +56,6 @@ void IntegratorSystem::SetIntegralValue(Context* context, const Eigen::VectorXd&
                         "' has ", num_continuous_states(), " states but the value has size ",
                         value.size(), ".");
   leaf.SetContinuousState(value);
-}
-
-void IntegratorSystem::DoCalcTimeDerivatives(const LeafContext& context,
-                                             DerivativeOutput* derivatives) const {
-  *derivatives = get_input_port(0).Eval(context);
 }
 
 }  // namespace poincare

@@ -44,10 +44,6 @@ class IntegratorSystem final : public LeafSystem {
   /// Sets x in `context` (this system's context, or one of a diagram containing it).
   /// @throws std::exception on a size mismatch or a context of another system.
   void SetIntegralValue(Context* context, const Eigen::VectorXd& value) const;
-
- private:
-  void DoCalcTimeDerivatives(const LeafContext& context,
-                             DerivativeOutput* derivatives) const final;
 };
 
 }  // namespace poincare

@@ -6,6 +6,7 @@
 
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
+#include "poincare/systems/matrix_vector_product.h"
 
 namespace poincare {
 
@@ -54,20 +55,39 @@ LinearSystem::LinearSystem(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   std::vector<std::string> names;
   for (int i = 0; i < n; ++i) names.push_back(internal::StrCat("x", i));
   DeclareContinuousState(Eigen::VectorXd::Zero(n), std::move(names));
+  DeclareDerivativeKernel(&LinearSystem::CalcDerivatives);
   if (m > 0) DeclareVectorInputPort("u", m);
   if (p > 0) {
     // Declared honestly: with D = 0 the output does not read u.
-    const bool feedthrough = m > 0 && (D_.array() != 0.0).any();
+    feedthrough_ = m > 0 && (D_.array() != 0.0).any();
     Prerequisites prerequisites = Prerequisites::Of({Source::kContinuousState});
-    if (feedthrough) prerequisites.AndInput(0);
-    DeclareVectorOutputPort(
-        "y", p,
-        [this, feedthrough](const LeafContext& context, Eigen::VectorXd* y) {
-          // noalias(): the products go straight into y, with no temporary to allocate.
-          y->noalias() = C_ * context.get_continuous_state();
-          if (feedthrough) y->noalias() += D_ * get_input_port(0).Eval(context);
-        },
-        std::move(prerequisites));
+    if (feedthrough_) prerequisites.AndInput(0);
+    DeclareVectorOutputPort("y", p, &LinearSystem::CalcOutput, std::move(prerequisites));
+  }
+}
+
+// The products are summed as Eigen's y = C x; y += D u (and x' = A x; x' += B u) were.
+void LinearSystem::CalcOutput(const LeafSystem& system, const LeafContext& context,
+                              const double* const* inputs, double* y) {
+  const auto& self = static_cast<const LinearSystem&>(system);
+  const Eigen::MatrixXd& C = self.C_;
+  internal::MultiplyAsEigen(C.data(), C.rows(), C.cols(), context.get_continuous_state().data(),
+                            false, y);
+  if (self.feedthrough_) {
+    const Eigen::MatrixXd& D = self.D_;
+    internal::MultiplyAsEigen(D.data(), D.rows(), D.cols(), inputs[0], true, y);
+  }
+}
+
+void LinearSystem::CalcDerivatives(const LeafSystem& system, const LeafContext& context,
+                                   const double* const* inputs, double* xdot) {
+  const auto& self = static_cast<const LinearSystem&>(system);
+  const Eigen::MatrixXd& A = self.A_;
+  internal::MultiplyAsEigen(A.data(), A.rows(), A.cols(), context.get_continuous_state().data(),
+                            false, xdot);
+  if (self.num_inputs() > 0) {
+    const Eigen::MatrixXd& B = self.B_;
+    internal::MultiplyAsEigen(B.data(), B.rows(), B.cols(), inputs[0], true, xdot);
   }
 }
 
@@ -76,12 +96,6 @@ void LinearSystem::set_default_state(const Eigen::VectorXd& x0) {
                         GetPathName(), "' has n = ", num_states(),
                         " states but the value has size ", x0.size(), ".");
   set_default_continuous_state(x0);
-}
-
-void LinearSystem::DoCalcTimeDerivatives(const LeafContext& context,
-                                         DerivativeOutput* derivatives) const {
-  derivatives->noalias() = A_ * context.get_continuous_state();
-  if (num_inputs() > 0) derivatives->noalias() += B_ * get_input_port(0).Eval(context);
 }
 
 }  // namespace poincare

@@ -56,10 +56,14 @@ class LinearSystem final : public LeafSystem {
   void set_default_state(const Eigen::VectorXd& x0);
 
  private:
-  void DoCalcTimeDerivatives(const LeafContext& context,
-                             DerivativeOutput* derivatives) const final;
+  // y = C x + D u and x' = A x + B u, as VectorKernels (leaf_system.h).
+  static void CalcOutput(const LeafSystem& system, const LeafContext& context,
+                         const double* const* inputs, double* y);
+  static void CalcDerivatives(const LeafSystem& system, const LeafContext& context,
+                              const double* const* inputs, double* xdot);
 
   const Eigen::MatrixXd A_, B_, C_, D_;
+  bool feedthrough_ = false;  // D has a nonzero element (and there is an input)
 };
 
 }  // namespace poincare

@@ -19,12 +19,11 @@ Mux::Mux(std::vector<int> input_sizes) {
   }
   DeclareVectorOutputPort(
       "y", total,
-      [this](const LeafContext& context, Eigen::VectorXd* y) {
-        int offset = 0;
-        for (int i = 0; i < num_input_ports(); ++i) {
-          const Eigen::VectorXd& u = get_input_port(i).Eval(context);
-          y->segment(offset, u.size()) = u;
-          offset += static_cast<int>(u.size());
+      [](const LeafSystem& system, const LeafContext&, const double* const* inputs, double* y) {
+        for (int i = 0; i < system.num_input_ports(); ++i) {
+          const int size = system.get_input_port(i).size();
+          for (int k = 0; k < size; ++k) y[k] = inputs[i][k];
+          y += size;
         }
       },
       Prerequisites::Of({Source::kAllInputs}));

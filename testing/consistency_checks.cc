@@ -952,10 +952,11 @@ std::string FirstDifference(const System& system, const RunRecord& a, const RunR
 namespace {
 // One simulation from a copy of `context`, its caching on or off.
 RunRecord RecordRun(const System& system, const Context& context, double duration_sec,
-                    const SimulatorOptions& options, bool caching) {
+                    const SimulatorOptions& options, bool caching, bool plan = true) {
   RunRecord record;
   std::unique_ptr<Context> copy = context.Clone();
   copy->set_caching_enabled(caching);
+  copy->set_evaluation_plan_enabled(plan);
   Simulator simulator(system, std::move(copy), options);
   record.status = simulator.AdvanceTo(context.get_time() + duration_sec);
   const Context& end = simulator.get_context();
@@ -1015,13 +1016,17 @@ AssertionResult CheckSameResultsWithoutCaching(const System& system, const Conte
                         ": invalid options: need duration_sec >= 0; it is ",
                         options.duration_sec, ".");
   const std::string where = StrCat("system '", system.GetPathName(), "'");
-  RunRecord runs[2];
-  for (int r = 0; r < 2; ++r) {
+  // A: caching on; B: caching off; C: caching on, the diagram's evaluation plan off.
+  RunRecord runs[3];
+  const char* const run_names[3] = {"with caching", "without caching",
+                                    "without the evaluation plan"};
+  for (int r = 0; r < 3; ++r) {
     try {
-      runs[r] = RecordRun(system, context, options.duration_sec, options.simulator, r == 0);
+      runs[r] = RecordRun(system, context, options.duration_sec, options.simulator, r != 1,
+                          r != 2);
     } catch (const std::exception& e) {
-      return AssertionFailure() << function << ": the run " << (r == 0 ? "with" : "without")
-                                << " caching of " << where << " threw: " << e.what();
+      return AssertionFailure() << function << ": the run " << run_names[r] << " of " << where
+                                << " threw: " << e.what();
     }
   }
   const std::string difference = FirstDifference(system, runs[0], runs[1]);
@@ -1031,8 +1036,15 @@ AssertionResult CheckSameResultsWithoutCaching(const System& system, const Conte
            << N(options.duration_sec) << " s: " << difference
            << ". Some cached value is read stale: check that the prerequisites of every "
               "output and cache entry include everything its calculation reads.";
+  const std::string plan_difference = FirstDifference(system, runs[0], runs[2]);
+  if (!plan_difference.empty())
+    return AssertionFailure()
+           << function << ": " << where << " with the evaluation plan (A) and without (B) "
+           << "differs over " << N(options.duration_sec) << " s: " << plan_difference
+           << ". A kernel computes something other than what its system computes on demand.";
   return AssertionSuccess() << function << ": " << where
-                            << " agrees bit for bit with and without caching over "
+                            << " agrees bit for bit with and without caching (and without the "
+                               "evaluation plan) over "
                             << N(options.duration_sec) << " s (" << runs[0].events.size()
                             << " events; " << runs[0].status.FormatMessage() << ")";
 }

@@ -318,7 +318,9 @@ struct CachingCheckOptions {
 
 /// Simulates from a copy of `context` with caching on and from another with caching off
 /// (Context::set_caching_enabled(false): every evaluation recomputes) and checks that
-/// they agree bit for bit, as CheckSimulationDeterministic() does. A difference means a
+/// they agree bit for bit, as CheckSimulationDeterministic() does; and a third time with
+/// caching on and the diagram's evaluation plan off
+/// (Context::set_evaluation_plan_enabled(false)), which must agree too. A difference means a
 /// cached value was read after something it depends on changed: a prerequisite missing
 /// from a declaration (an output, a cache entry, or an input it reads).
 ///
@@ -327,7 +329,7 @@ struct CachingCheckOptions {
 ///   differs over 1 s: the final continuous state element 0 ('lagged/lag/x') is ... .
 ///   Some cached value is read stale: check that the prerequisites of every output and
 ///   cache entry include everything its calculation reads.
-/// Cost: two simulations over duration_sec, the second with every value recomputed.
+/// Cost: three simulations over duration_sec, the second with every value recomputed.
 ::testing::AssertionResult CheckSameResultsWithoutCaching(const System& system,
                                                           const Context& context,
                                                           const CachingCheckOptions& options = {});

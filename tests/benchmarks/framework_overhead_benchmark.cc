@@ -30,6 +30,29 @@ class Lag final : public LeafSystem {
   double k_;
 };
 
+// The same lag with its output and derivatives as kernels (as the library's primitives are
+// written), which the diagram's evaluation plan calls directly.
+class KernelLag final : public LeafSystem {
+ public:
+  explicit KernelLag(double k) : k_(k) {
+    DeclareVectorInputPort("u", 1);
+    DeclareContinuousState(Eigen::VectorXd::Ones(1));
+    DeclareVectorOutputPort(
+        "y", 1,
+        [](const LeafSystem&, const LeafContext& c, const double* const*, double* y) {
+          y[0] = c.get_continuous_state()[0];
+        },
+        Prerequisites::Of({Source::kContinuousState}));
+    DeclareDerivativeKernel(
+        [](const LeafSystem& s, const LeafContext& c, const double* const* u, double* xdot) {
+          xdot[0] = -c.get_continuous_state()[0] + static_cast<const KernelLag&>(s).k_ * u[0][0];
+        });
+  }
+
+ private:
+  double k_;
+};
+
 // y = constant.
 class Source final : public LeafSystem {
  public:
@@ -40,11 +63,12 @@ class Source final : public LeafSystem {
   }
 };
 
+template <typename LagType = Lag>
 std::unique_ptr<Diagram> MakeChain() {
   DiagramBuilder builder;
   const OutputPort* previous = &builder.AddNamedSystem("source", std::make_unique<Source>())->get_output_port(0);
   for (int i = 0; i < kChain; ++i) {
-    auto* lag = builder.AddNamedSystem("lag" + std::to_string(i), std::make_unique<Lag>(0.5 + 0.1 * i));
+    auto* lag = builder.AddNamedSystem("lag" + std::to_string(i), std::make_unique<LagType>(0.5 + 0.1 * i));
     builder.Connect(*previous, lag->get_input_port(0));
     previous = &lag->get_output_port(0);
   }
@@ -56,9 +80,12 @@ void HandWritten(const Eigen::VectorXd& x, Eigen::VectorXd* xdot) {
   for (int i = 1; i < kChain; ++i) (*xdot)[i] = -x[i] + (0.5 + 0.1 * i) * x[i - 1];
 }
 
-void BM_DiagramDerivatives(benchmark::State& state) {
-  auto diagram = MakeChain();
+// With or without the diagram's evaluation plan (Context::set_evaluation_plan_enabled()).
+template <typename LagType, bool kPlan>
+void DiagramDerivatives(benchmark::State& state) {
+  auto diagram = MakeChain<LagType>();
   auto context = diagram->CreateDefaultContext();
+  context->set_evaluation_plan_enabled(kPlan);
   Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(kChain, 0.0, 1.0), xdot(kChain);
   for (auto _ : state) {
     x[0] += 1e-9;  // a new state each time, as the integrator's stages give
@@ -67,7 +94,20 @@ void BM_DiagramDerivatives(benchmark::State& state) {
     benchmark::DoNotOptimize(xdot.data());
   }
 }
+void BM_DiagramDerivatives(benchmark::State& state) { DiagramDerivatives<Lag, true>(state); }
 BENCHMARK(BM_DiagramDerivatives);
+void BM_DiagramDerivativesNoPlan(benchmark::State& state) {
+  DiagramDerivatives<Lag, false>(state);
+}
+BENCHMARK(BM_DiagramDerivativesNoPlan);
+void BM_DiagramDerivativesKernels(benchmark::State& state) {
+  DiagramDerivatives<KernelLag, true>(state);
+}
+BENCHMARK(BM_DiagramDerivativesKernels);
+void BM_DiagramDerivativesKernelsNoPlan(benchmark::State& state) {
+  DiagramDerivatives<KernelLag, false>(state);
+}
+BENCHMARK(BM_DiagramDerivativesKernelsNoPlan);
 
 void BM_HandWrittenDerivatives(benchmark::State& state) {
   Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(kChain, 0.0, 1.0), xdot(kChain);

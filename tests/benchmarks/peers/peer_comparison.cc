@@ -6,7 +6,7 @@
 //   peer_comparison hoppers  [--repeats N] [--duration S] [--events FILE]
 //   peer_comparison walker   [--repeats N] [--steps K] [--events FILE]
 //   peer_comparison limit-cycle [--repeats N]
-//   peer_comparison ring     [--repeats N] [--sizes 1,10,100,1000]
+//   peer_comparison ring     [--repeats N] [--sizes 1,10,100,1000] [--plan 0|1]
 //   peer_comparison profile-hoppers [--repeats N]   (per-call costs, for docs/performance.md)
 //   peer_comparison dc-motor [--repeats N] [--scheme radau5|dop853|dp5]  (a stiff problem)
 #include <chrono>
@@ -91,6 +91,7 @@ struct Args {
   // method), Radau5 for dc-motor.
   std::string scheme;
   int guard_samples = -1;  // SimulatorOptions::guard_samples_per_step; -1: the default
+  bool plan = true;        // ring: the diagram's evaluation plan on (--plan 0: off)
 };
 
 Args Parse(int argc, char** argv) {
@@ -104,6 +105,7 @@ Args Parse(int argc, char** argv) {
     else if (k == "--events") a.events_file = v;
     else if (k == "--scheme") a.scheme = v;
     else if (k == "--guard-samples") a.guard_samples = std::stoi(v);
+    else if (k == "--plan") a.plan = std::stoi(v) != 0;
     else if (k == "--sizes") {
       a.sizes.clear();
       std::stringstream ss(v);
@@ -595,6 +597,7 @@ int RunRing(const Args& args) {
       Eigen::VectorXd xp, xh;
       Time(&best_poincare, [&] {
         Simulator sim(*ring, options);
+        sim.get_mutable_context().set_evaluation_plan_enabled(args.plan);
         sim.AdvanceTo(T);
         xp = sim.get_context().CopyContinuousStateVector();
         steps_p = sim.get_statistics().steps;

@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// internal::MultiplyAsEigen(): out = M v, or out += M v, for a column-major matrix M,
+/// summed in the order Eigen's dynamic-size matrix-vector product sums (so the result is
+/// Eigen's to the bit) but without its dispatch, which dominates at the sizes of most
+/// blocks (2 by 2 in an oscillator). The products of LinearSystem and Gain.
+
+#include <Eigen/Core>
+
+namespace poincare::internal {
+
+inline void MultiplyAsEigen(const double* m, Eigen::Index rows, Eigen::Index cols,
+                            const double* v, bool accumulate, double* out) {
+  if (rows >= 2 && cols >= 1 && cols < 128) {
+    // Eigen's column-major kernel (one block of columns below 128): each row's sum starts
+    // from zero and runs over the columns in order, then is added to the destination
+    // (zero for an assignment).
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      double sum = 0.0;
+      for (Eigen::Index j = 0; j < cols; ++j) sum += m[i + j * rows] * v[j];
+      out[i] = (accumulate ? out[i] : 0.0) + sum;
+    }
+  } else if (rows == 1 && (cols == 1 || cols == 2)) {
+    // Eigen's inner product for a single row: the products' sum, added to the destination.
+    double dot = m[0] * v[0];
+    if (cols == 2) dot += m[1] * v[1];
+    out[0] = (accumulate ? out[0] : 0.0) + dot;
+  } else {  // other shapes: Eigen itself (its order depends on alignment and blocking)
+    const Eigen::Map<const Eigen::MatrixXd> matrix(m, rows, cols);
+    const Eigen::Map<const Eigen::VectorXd> vector(v, cols);
+    Eigen::Map<Eigen::VectorXd> result(out, rows);
+    if (accumulate) {
+      result.noalias() += matrix * vector;
+    } else {
+      result.noalias() = matrix * vector;
+    }
+  }
+}
+
+}  // namespace poincare::internal

@@ -44,10 +44,10 @@ VirtualConstraintController::VirtualConstraintController(std::vector<VirtualCons
                         plant_.actuation_matrix.rows(), " rows; expected n >= 2 rows.");
   m_ = plant_.num_actuators();
   POINCARE_THROW_UNLESS(m_ >= 1, kCtor, ": the plant has no actuator (B has no column).");
-  if (law_ == VirtualConstraintControlLaw::kComputedTorque) {
+  if (law_ == VirtualConstraintControlLaw::kComputedTorque && !options.manipulator_terms_input) {
     std::string why;
     POINCARE_THROW_UNLESS(plant_.IsValid(&why), kCtor, ": computed torque needs M, C v and G: ",
-                          why);
+                          why, " (or set manipulator_terms_input to read them from an input).");
   }
   for (std::size_t p = 0; p < phases_.size(); ++p) {
     POINCARE_THROW_UNLESS(phases_[p].num_positions() == n_, kCtor, ": phase ", p, " has ",
@@ -338,6 +338,11 @@ void VirtualConstraintController::CalcTorqueFromTerms(
   }
   ManipulatorTerms own;  // from the plant's functions when no terms are given
   if (terms == nullptr) {
+    std::string why;
+    POINCARE_THROW_UNLESS(plant_.IsValid(&why), "VirtualConstraintController::CalcTorque(): "
+                          "system '", GetPathName(), "' reads M, C v and G from its "
+                          "manipulator_terms input, and its ManipulatorDynamics cannot compute "
+                          "them without a context: ", why);
     plant_.calc_mass_matrix(q, &own.mass_matrix);
     plant_.calc_bias_term(q, v, &own.bias_term);
     plant_.calc_gravity_term(q, &own.gravity_term);

@@ -118,7 +118,8 @@ struct VirtualConstraintControllerOptions {
   /// output of that name, evaluated at the same state) instead of calling the plant's
   /// functions, so that plant and controller evaluate them once per derivative. The torque
   /// is then the same to the bit as with the functions (the same M, C v, G and the same
-  /// LDLT of M). CalcTorque() without a context still calls the functions.
+  /// LDLT of M). CalcTorque() without a context still calls the functions; the functions
+  /// are optional then (only num_positions and actuation_matrix are required).
   bool manipulator_terms_input = false;
 };
 
@@ -163,8 +164,10 @@ struct VirtualConstraintControllerOptions {
 class VirtualConstraintController final : public LeafSystem {
  public:
   /// @param phases the constraint family of each phase (all on the plant's n coordinates).
-  /// @param plant M, C v, G (computed torque) and B (both laws). For kPid only
-  ///        num_positions and actuation_matrix are needed.
+  /// @param plant M, C v, G (computed torque) and B (both laws). For kPid, and for
+  ///        computed torque with manipulator_terms_input, only num_positions and
+  ///        actuation_matrix are needed (CalcTorque() without a context then needs the
+  ///        functions too, and throws if they are missing).
   /// @throws std::exception if there is no phase, the sizes disagree, a gain has the wrong
   ///         size or is not finite, the plant is invalid for the law, S B is singular (kPid),
   ///         or a transition names a phase that does not exist.

@@ -21,6 +21,7 @@
 #include "poincare/framework/simulator.h"
 #include "poincare/systems/constant.h"
 #include "poincare/systems/manipulator_terms.h"
+#include "poincare/systems/virtual_constraint_controller.h"
 #include "poincare/testing/matchers.h"
 #include "poincare/tests/systems/simbody_plant_test_models.h"
 
@@ -296,6 +297,43 @@ TEST(SimbodyPlantTest, ManipulatorTermsAreTheMassMatrixBiasAndGravityWithReflect
   for (int input = 0; input < plant.num_input_ports(); ++input)
     EXPECT_FALSE(
         plant.HasDirectFeedthrough(input, plant.manipulator_terms_output_port().get_index()));
+}
+
+TEST(SimbodyPlantTest, ManipulatorTermsFeedAComputedTorqueController) {
+  // A controller on a URDF plant reads the plant's terms: no functions needed, and the
+  // closed loop holds q2 = 0.3 + 0.2 q1 as computed torque makes it (y'' = -Kd y' - Kp y
+  // from y(0) = 0, y'(0) = 0 stays 0 to the integrator's tolerance).
+  const SimbodyPlant* plant = nullptr;
+  VirtualConstraintController* controller = nullptr;
+  DiagramBuilder builder;
+  SimbodyPlantOptions options;
+  options.actuated_joints = {"elbow"};
+  plant = builder.AddNamedSystem("pendulum", std::make_unique<SimbodyPlant>(
+                                                  MultibodyModel(MakeDoublePendulum()), options));
+  ManipulatorDynamics sizes;
+  sizes.num_positions = 2;
+  sizes.actuation_matrix = plant->actuation_matrix();
+  VirtualConstraintControllerOptions law;
+  law.manipulator_terms_input = true;
+  controller = builder.AddNamedSystem(
+      "controller", std::make_unique<VirtualConstraintController>(
+                        std::vector<VirtualConstraint>{VirtualConstraint::MakeWithThetaCoordinate(
+                            2, 0, {ConstraintCurve::Polynomial(0.0, {0.3, 0.2})})},
+                        sizes, law));
+  builder.Connect(plant->state_output_port(), controller->state_input_port());
+  builder.Connect(plant->manipulator_terms_output_port(),
+                  controller->manipulator_terms_input_port());
+  builder.Connect(controller->torque_output_port(), plant->actuation_input_port());
+  const auto diagram = builder.Build("closed_loop");
+  auto context = diagram->CreateDefaultContext();
+  const double q1 = 0.5;
+  plant->SetPositions(context.get(), Eigen::Vector2d(q1, 0.3 + 0.2 * q1));
+  Simulator simulator(*diagram, std::move(context),
+                      {.integrator = {.relative_tolerance = 1e-10, .absolute_tolerance = 1e-10}});
+  ASSERT_TRUE(simulator.AdvanceTo(1.0).succeeded());
+  const Eigen::VectorXd q = plant->GetPositions(simulator.get_context());
+  EXPECT_GT(std::abs(q[0] - q1), 0.05);  // it swung
+  EXPECT_NEAR(q[1], 0.3 + 0.2 * q[0], 1e-7);
 }
 
 // ---------------------------------------------------------------------------------------

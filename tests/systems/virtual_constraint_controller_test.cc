@@ -236,6 +236,17 @@ ManipulatorTerms AcrobotTerms(const ManipulatorDynamics& d, const Eigen::VectorX
   return terms;
 }
 
+// The torque of `controller` at (q, v), with `terms` on its manipulator_terms input if given.
+Eigen::VectorXd TorqueAt(const VirtualConstraintController& controller, const Eigen::Vector2d& q,
+                         const Eigen::Vector2d& v, const ManipulatorTerms* terms) {
+  auto context = controller.CreateDefaultContext();
+  context->FixInputPortValue(0, (Eigen::Vector4d() << q, v).finished());
+  if (terms != nullptr)
+    context->FixInputPortAbstractValue(controller.manipulator_terms_input_port().get_index(),
+                                       *terms);
+  return controller.torque_output_port().Eval(*context);
+}
+
 TEST(VirtualConstraintControllerTest, TermsInputGivesTheTorqueOfTheFunctionsToTheBit) {
   const Acrobot a;
   VirtualConstraintControllerOptions options;
@@ -251,19 +262,34 @@ TEST(VirtualConstraintControllerTest, TermsInputGivesTheTorqueOfTheFunctionsToTh
   const VirtualConstraintController with_input({MakeCubicConstraint()}, counted, options);
   const VirtualConstraintController with_functions({MakeCubicConstraint()}, a.MakeDynamics());
   const Eigen::Vector2d q(-std::numbers::pi / 2 - 0.3, 0.4), v(0.5, -0.2);
-  auto context = with_input.CreateDefaultContext();
-  context->FixInputPortValue(0, (Eigen::Vector4d() << q, v).finished());
-  context->FixInputPortAbstractValue(with_input.manipulator_terms_input_port().get_index(),
-                                     AcrobotTerms(a.MakeDynamics(), q, v));
-  auto reference = with_functions.CreateDefaultContext();
-  reference->FixInputPortValue(0, (Eigen::Vector4d() << q, v).finished());
+  const ManipulatorTerms terms = AcrobotTerms(a.MakeDynamics(), q, v);
   // The same M, C v, G and the same LDLT of M: the same torque, not just a close one.
-  EXPECT_THAT(with_input.torque_output_port().Eval(*context),
-              IsNear(with_functions.torque_output_port().Eval(*reference), 0.0));
+  EXPECT_THAT(TorqueAt(with_input, q, v, &terms),
+              IsNear(TorqueAt(with_functions, q, v, nullptr), 0.0));
   EXPECT_EQ(*calls, 0);  // the port read the input, not the plant's functions
   EXPECT_TRUE(with_input.HasDirectFeedthrough(
       with_input.manipulator_terms_input_port().get_index(),
       with_input.torque_output_port().get_index()));
+}
+
+TEST(VirtualConstraintControllerTest, TermsInputNeedsOnlyTheSizesAndTheActuationMatrix) {
+  const Acrobot a;
+  ManipulatorDynamics sizes_only;  // no functions: the terms come from the input
+  sizes_only.num_positions = 2;
+  sizes_only.actuation_matrix = Eigen::Vector2d(0.0, 1.0);
+  VirtualConstraintControllerOptions options;
+  options.manipulator_terms_input = true;
+  const VirtualConstraintController controller({MakeCubicConstraint()}, sizes_only, options);
+  const VirtualConstraintController reference({MakeCubicConstraint()}, a.MakeDynamics());
+  const Eigen::Vector2d q(-1.2, 0.3), v(0.2, 0.1);
+  const ManipulatorTerms terms = AcrobotTerms(a.MakeDynamics(), q, v);
+  EXPECT_THAT(TorqueAt(controller, q, v, &terms), IsNear(TorqueAt(reference, q, v, nullptr), 0.0));
+  // Without a context there is no input to read.
+  Eigen::VectorXd u;
+  EXPECT_THAT([&] {
+    controller.CalcTorque(0, 0.0, q, v, Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1),
+                          Eigen::VectorXd::Ones(1), Eigen::VectorXd::Zero(1), &u);
+  }, ThrowsWithMessage("cannot compute them without a context: calc_mass_matrix is not set"));
 }
 
 TEST(VirtualConstraintControllerTest, TermsInputOfTheWrongSizeIsAClearError) {

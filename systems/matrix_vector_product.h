@@ -9,9 +9,25 @@
 
 namespace poincare::internal {
 
+// Eigen's column-major sum (below) for sizes known at compile time, which the compiler
+// unrolls: the same operations in the same order.
+template <int kRows, int kCols>
+inline void MultiplyFixedAsEigen(const double* m, const double* v, bool accumulate,
+                                 double* out) {
+  for (int i = 0; i < kRows; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < kCols; ++j) sum += m[i + j * kRows] * v[j];
+    out[i] = (accumulate ? out[i] : 0.0) + sum;
+  }
+}
+
 inline void MultiplyAsEigen(const double* m, Eigen::Index rows, Eigen::Index cols,
                             const double* v, bool accumulate, double* out) {
-  if (rows >= 2 && cols >= 1 && cols < 128) {
+  if (rows == 2 && cols == 2) {  // an oscillator's A and B
+    MultiplyFixedAsEigen<2, 2>(m, v, accumulate, out);
+  } else if (rows == 2 && cols == 1) {
+    MultiplyFixedAsEigen<2, 1>(m, v, accumulate, out);
+  } else if (rows >= 2 && cols >= 1 && cols < 128) {
     // Eigen's column-major kernel (one block of columns below 128): each row's sum starts
     // from zero and runs over the columns in order, then is added to the destination
     // (zero for an assignment).

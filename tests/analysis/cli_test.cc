@@ -1,11 +1,14 @@
 // The command-line tool `poincare` (examples/cli): its commands through RunCli(), its error
 // messages and exit statuses, its JSON, and the executable itself.
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -26,6 +29,23 @@ using ::testing::StartsWith;
 using testing_cli::Cli;
 using testing_cli::CliRun;
 
+// The first match of `pattern` in `text`; a failed search fails the test and returns an
+// empty match.
+std::smatch SearchOrFail(const std::string& text, const std::string& pattern) {
+  std::smatch match;
+  if (!std::regex_search(text, match, std::regex(pattern)))
+    ADD_FAILURE() << "no match for " << pattern << " in:\n" << text;
+  return match;
+}
+
+// (re, im) of the first multiplier in the table of `poincare limit-cycle`'s report (the row
+// "     1  RE + IMi  |mu| = ..."); (NaN, NaN) if the table is not there.
+std::pair<double, double> FirstMultiplierOfTheReport(const std::string& report) {
+  const std::smatch m = SearchOrFail(report, "\n +1 +([-0-9.e]+) [+-] ([0-9.e]+)i");
+  if (m.empty()) return {std::nan(""), std::nan("")};
+  return {std::stod(m[1].str()), std::stod(m[2].str())};
+}
+
 TEST(CliTest, ListsTheBuiltInDiagrams) {
   const CliRun r = Cli({"list"});
   EXPECT_EQ(r.status, 0);
@@ -40,9 +60,14 @@ TEST(CliTest, CoupledHoppersReportHasTheMultipliersAndTheClosedForms) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("FindLimitCycle: CONVERGENCE"));
   EXPECT_THAT(r.out, HasSubstr("period            3.29688885"));  // a - b k_b + c
-  // The exact section map's pair, 0.510210 +- 0.336770i (docs/seeds/klavins_koditschek.md).
-  EXPECT_THAT(r.out, HasSubstr("0.51020952"));
-  EXPECT_THAT(r.out, HasSubstr("0.33677031"));
+  // The exact 5-D section map's pair is 0.510209551 +- 0.336770172i (docs/limit_cycles.md,
+  // tests/models/hopper_analytic_test.cc). The diagram's multipliers come from a
+  // central-difference Jacobian of a return map simulated at 1e-12: their error against the
+  // exact map is 3e-8 (re) and 1.4e-7 (im) with Dormand-Prince 5(4), 4e-9 and 2.6e-8 with
+  // DOP853 (docs/performance.md, section 6); 5e-7 bounds both.
+  const std::pair<double, double> mu1 = FirstMultiplierOfTheReport(r.out);
+  EXPECT_NEAR(mu1.first, 0.510209551, 5e-7);
+  EXPECT_NEAR(mu1.second, 0.336770172, 5e-7);
   EXPECT_THAT(r.out, HasSubstr("phi_2 = 0.5"));
   EXPECT_THAT(r.out, HasSubstr("spectral radius   0.61133"));
   EXPECT_THAT(r.out, HasSubstr(": stable"));
@@ -62,7 +87,12 @@ TEST(CliTest, LimitCycleJsonHasTheDocumentedFields) {
 TEST(CliTest, SetChangesParametersAndSweepTabulates) {
   const CliRun hopper = Cli({"limit-cycle", "single-hopper", "--set", "kb=-1", "--json"});
   ASSERT_EQ(hopper.status, 0) << hopper.err;
-  EXPECT_THAT(hopper.out, HasSubstr("\"multipliers\":[{\"re\":0.5000000"));  // 1/(1 - k_b)
+  // The exact multiplier is 1/(1 - k_b) = 0.5; the diagram's is 0.5 + 1.0e-8 with
+  // Dormand-Prince 5(4) and 0.5 - 4e-9 with DOP853 (central differences at 1e-12).
+  const std::smatch first = SearchOrFail(hopper.out, "\"multipliers\":\\[\\{\"re\":([-0-9.e+]+)");
+  if (!first.empty()) {
+    EXPECT_NEAR(std::stod(first[1].str()), 0.5, 5e-8);
+  }
 
   const CliRun sweep = Cli({"sweep", "juggler-map", "--param", "kappa2=0.04:0.06:3", "--threads", "2"});
   ASSERT_EQ(sweep.status, 0) << sweep.err;

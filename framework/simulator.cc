@@ -129,8 +129,28 @@ void Simulator::BuildSlots() {
       updates_.push_back({k, u, 0, 0.0});
   }
   num_system_slots_ = static_cast<int>(slots_.size());
-  std::vector<int> source(num_system_slots_);
-  for (int k = 0; k < num_system_slots_; ++k) source[k] = FindSharedValueSlot(k);
+  for (int k = 0; k < num_system_slots_; ++k)
+    slots_[k].shareable_value_of = FindSharedValueSlot(k, &slots_[k].shareable_output_port);
+}
+
+// The diagram says which input guards could take another guard's value; the context decides:
+// a value fixed on the input (in any context of the tree) overrides the connection, and then
+// the guard reads the fixed value. So a slot shares only where its input resolves, now, to
+// the very output that carries the source guard's value.
+void Simulator::ResolveSharedSlots() {
+  std::vector<int> source(num_system_slots_, -1);
+  for (int k = 0; k < num_system_slots_; ++k) {
+    GuardSlot& slot = slots_[k];
+    slot.value_of = -1;
+    if (slot.shareable_value_of < 0) continue;
+    const Eigen::VectorXd& input =
+        context_->get_leaf_context(slot.leaf).EvalVectorInput(slot.guard->get_value_input_port());
+    const Eigen::VectorXd& output =
+        context_->get_leaf_context(slots_[slot.shareable_value_of].leaf)
+            .EvalVectorOutput(slot.shareable_output_port);
+    if (&input == &output) source[k] = slot.shareable_value_of;
+  }
+  shared_slots_.clear();
   for (int k = 0; k < num_system_slots_; ++k) {
     // Follow a chain (an input guard whose value is carried on to another input guard) to
     // the guard that is evaluated; a loop has none, and its guards are evaluated each.
@@ -142,7 +162,7 @@ void Simulator::BuildSlots() {
   }
 }
 
-int Simulator::FindSharedValueSlot(int k) const {
+int Simulator::FindSharedValueSlot(int k, int* output_port) const {
   const Guard& guard = *slots_[k].guard;
   // An activity condition of its own would make its value differ where it is inactive.
   if (guard.get_value_input_port() < 0 || guard.has_activity_condition()) return -1;
@@ -170,6 +190,7 @@ int Simulator::FindSharedValueSlot(int k) const {
     port = source.port;
   }
   const Guard* source_guard = system->get_output_port(port).get_guard_value();
+  *output_port = port;
   for (int j = 0; j < num_system_slots_ && source_guard != nullptr; ++j)
     if (slots_[j].guard == source_guard) return j;
   return -1;
@@ -454,6 +475,7 @@ void Simulator::Initialize() {
   };
   integrator_ = Integrator::Make(options_.scheme, std::move(f), options_.integrator);
   stiffness_reported_ = 0;
+  ResolveSharedSlots();
   const double t0 = context_->get_time();
   integrator_->Reset(t0, context_->CopyContinuousStateVector());
   // (Update times are offset + k period, which can round a little past the time reached.)

@@ -214,6 +214,10 @@ class Simulator {
     bool active_before = true;   // at the sample a crossing would start from
     double inactive_value = 1.0;  // what an inactive guard reads as (guard.h)
     int value_of = -1;  // the slot whose value this one is (guard.h, "Shared values")
+    // The diagram's candidate for value_of and the source leaf's output port that carries
+    // it; Initialize() shares only where the context connects that output to the input.
+    int shareable_value_of = -1;
+    int shareable_output_port = -1;
   };
   // One isolated crossing: its bracket's far end and width.
   struct Crossing {
@@ -237,7 +241,8 @@ class Simulator {
   void BuildSlots();
   // The slot whose value slot k's guard shares (an input guard fed by a guard's output
   // port), or -1.
-  int FindSharedValueSlot(int k) const;
+  int FindSharedValueSlot(int k, int* output_port) const;
+  void ResolveSharedSlots();
   double EvaluateSlot(int k);
   SimulatorStatus AdvanceToWithoutContext(double t_final_sec);
   // Returns false if a value is not finite (then CheckGuardValues() says which).

@@ -102,6 +102,19 @@ TEST(GuardSharingTest, AnInputGuardOnAGuardsOutputIsEvaluatedOnceWithTheSameEven
   EXPECT_LT(a.get_statistics().guard_evaluations, b.get_statistics().guard_evaluations);
 }
 
+// A value fixed on the counter's input overrides its connection: the counter's guard reads
+// the fixed constant (+1, never crossed), not the source's guard, so it never fires, while
+// the source still fires at its falling zeros after t = 2 (pi, 3 pi, 5 pi).
+TEST(GuardSharingTest, AnInputFixedInTheContextIsNotReplacedByTheSharedGuard) {
+  const auto diagram = MakeDiagram("g");
+  Simulator simulator(*diagram, TightOptions());
+  simulator.get_mutable_context().GetMutableLeafContext(1).FixInputPortValue(
+      0, Eigen::VectorXd::Constant(1, 1.0));
+  ASSERT_TRUE(simulator.AdvanceTo(20.0).succeeded());
+  EXPECT_EQ(simulator.get_event_log().size(), 3);
+  EXPECT_EQ(simulator.get_context().get_leaf_context(1).get_discrete_state(0)[0], 0.0);
+}
+
 class BadPorts final : public LeafSystem {
  public:
   explicit BadPorts(int which) {

@@ -729,4 +729,13 @@ std::unique_ptr<Integrator> Integrator::Make(IntegrationScheme scheme, OdeFuncti
   internal::ThrowLogicError("Integrator::Make(): unknown integration scheme.");
 }
 
+std::unique_ptr<Integrator> Integrator::Make(IntegrationScheme scheme, OdeFunctionPointer f,
+                                             const IntegratorOptions& options) {
+  POINCARE_THROW_UNLESS(f.function != nullptr, "Integrator::Make(): the right-hand side "
+                        "(OdeFunctionPointer::function) is null.");
+  std::unique_ptr<Integrator> integrator = Make(scheme, OdeFunction(), options);
+  integrator->f_pointer_ = f;
+  return integrator;
+}
+
 }  // namespace poincare

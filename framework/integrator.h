@@ -40,6 +40,15 @@ namespace poincare {
 using OdeFunction =
     std::function<void(double t_sec, const Eigen::VectorXd& x, Eigen::VectorXd* xdot)>;
 
+/// The right-hand side as a plain function of its `data` (which the caller keeps alive):
+/// one indirect call per evaluation, for callers that evaluate f millions of times (the
+/// Simulator). `function` must not be null.
+struct OdeFunctionPointer {
+  void (*function)(void* data, double t_sec, const Eigen::VectorXd& x,
+                   Eigen::VectorXd* xdot) = nullptr;
+  void* data = nullptr;
+};
+
 /// The integration methods (see the file comment for when to choose which).
 enum class IntegrationScheme {
   kRungeKutta4,    ///< Classic fourth order, fixed step; cubic Hermite dense output.
@@ -94,6 +103,9 @@ class Integrator {
   /// Makes an integrator of `scheme` for `f`.
   static std::unique_ptr<Integrator> Make(IntegrationScheme scheme, OdeFunction f,
                                           const IntegratorOptions& options);
+  /// The same for `f` given as a plain function. @throws std::exception if it is null.
+  static std::unique_ptr<Integrator> Make(IntegrationScheme scheme, OdeFunctionPointer f,
+                                          const IntegratorOptions& options);
 
   /// Starts (or restarts after a jump) at (t0, x0).
   void Reset(double t0_sec, const Eigen::VectorXd& x0);
@@ -138,7 +150,11 @@ class Integrator {
   // Const so that a dense output computed on demand (Interpolate) can evaluate f.
   void EvalF(double t, const Eigen::VectorXd& x, Eigen::VectorXd* xdot) const {
     ++num_f_evals_;
-    f_(t, x, xdot);
+    if (f_pointer_.function != nullptr) {
+      f_pointer_.function(f_pointer_.data, t, x, xdot);
+    } else {
+      f_(t, x, xdot);
+    }
   }
   // Makes (t1, x1) the current point after an accepted step from (t_, x_).
   void AcceptStep(double t1, const Eigen::VectorXd& x1) {
@@ -159,6 +175,7 @@ class Integrator {
   virtual StepOutcome DoStep(double t_limit_sec) = 0;
 
   OdeFunction f_;
+  OdeFunctionPointer f_pointer_;  // used instead of f_ when set
   IntegratorOptions options_;
   double t_ = 0.0;
   double t_prev_ = 0.0;

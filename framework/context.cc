@@ -81,15 +81,28 @@ void Context::ResolveInput(int index, bool honor_fixed, internal::InputSlot* slo
 }
 
 void Context::SetContinuousStateVector(const Eigen::Ref<const Eigen::VectorXd>& x) {
-  POINCARE_THROW_UNLESS(x.size() == num_xc_, "Context::SetContinuousStateVector(): system '",
-                        system_->GetPathName(), "' has ", num_xc_,
-                        " continuous states but the value has size ", x.size(), ".");
-  if (parent_ == nullptr) {
-    root_->xc = x;
+  if (parent_ == nullptr && x.size() == num_xc_) {
+    // The root (what the Simulator sets for every derivative and guard sample): its
+    // vector has this size from BecomeRoot() on, so an element-wise copy, with no resize
+    // or aliasing check, and one counter. A view of the vector itself copies onto itself.
+    const double* from = x.data();
+    double* to = root_->xc.data();
+    for (int i = 0; i < num_xc_; ++i) to[i] = from[i];
     root_->Bump(internal::kEpochContinuous);
-  } else {
-    SetContinuousStateThroughLeaves(x);
+    return;
   }
+  // Out of line, so that the root's path above needs no stack frame.
+  [this, &x]() __attribute__((noinline)) {
+    POINCARE_THROW_UNLESS(x.size() == num_xc_, "Context::SetContinuousStateVector(): system '",
+                          system_->GetPathName(), "' has ", num_xc_,
+                          " continuous states but the value has size ", x.size(), ".");
+    if (parent_ == nullptr) {
+      root_->xc = x;
+      root_->Bump(internal::kEpochContinuous);
+    } else {
+      SetContinuousStateThroughLeaves(x);
+    }
+  }();
 }
 
 void Context::SetFrom(const Context& other) {

@@ -244,6 +244,14 @@ class Context {
   friend class DiagramContext;
   friend class LeafContext;
   friend class internal::DerivativePlan;
+  friend class Simulator;  // sets the state for every derivative through SetRootState()
+  // On a root: the continuous state from `x` (num_continuous_states() doubles), inline, as
+  // SetContinuousStateVector() does on the root without the call and the Eigen::Ref.
+  void SetRootState(const double* x) {
+    double* to = root_->xc.data();
+    for (int i = 0; i < num_xc_; ++i) to[i] = x[i];
+    root_->Bump(internal::kEpochContinuous);
+  }
   [[noreturn]] void ThrowUnconnectedInput(int index) const;
   const Eigen::VectorXd& EvalVectorInputSlow(int index) const;
 

@@ -68,24 +68,9 @@ VerticalHopper::VerticalHopper(const Params& params) : params_(params) {
                      },
                      Prerequisites::Of({Source::kDiscreteState, Source::kParameters}), {"period"})
                      .get_index();
-  DeclareMode("flight", [this](const LeafContext& c, DerivativeOutput* xdot) {
-    (*xdot)[0] = c.get_continuous_state()[1];
-    (*xdot)[1] = -c.get_numeric_parameter(gravity_param_)[0];
-  });
-  DeclareMode("compression", [this](const LeafContext& c, DerivativeOutput* xdot) {
-    const double w = c.get_numeric_parameter(omega_param_)[0];
-    const double b = c.get_numeric_parameter(beta_param_)[0];
-    const auto& x = c.get_continuous_state();
-    (*xdot)[0] = x[1];
-    (*xdot)[1] = -w * w * (1.0 + b * b) * x[0] - 2.0 * w * b * x[1];
-  });
-  DeclareMode("decompression", [this](const LeafContext& c, DerivativeOutput* xdot) {
-    const double w2 = c.get_numeric_parameter(omega_param_)[0] * c.get_discrete_state(1)[2];
-    const double b = c.get_numeric_parameter(beta_param_)[0];
-    const auto& x = c.get_continuous_state();
-    (*xdot)[0] = x[1];
-    (*xdot)[1] = -w2 * w2 * (1.0 + b * b) * x[0] - 2.0 * w2 * b * x[1];
-  });
+  DeclareMode("flight", &CalcFlightFlow);
+  DeclareMode("compression", &CalcCompressionFlow);
+  DeclareMode("decompression", &CalcDecompressionFlow);
   auto height = [](const LeafContext& c) { return c.get_continuous_state()[0]; };
   DeclareTransition("touchdown", "flight", "compression", CrossingDirection::kFalling, height);
   const Transition& bottom = DeclareTransition(
@@ -98,6 +83,34 @@ VerticalHopper::VerticalHopper(const Params& params) : params_(params) {
   section_port_ =
       DeclareGuardOutputPort("section", *bottom.guard, state_and_mode, {"section"}).get_index();
   set_default_state(default_state_);
+}
+
+void VerticalHopper::CalcFlightFlow(const HybridSystem& system, const LeafContext& c,
+                                    DerivativeOutput* xdot) {
+  const auto& self = static_cast<const VerticalHopper&>(system);
+  (*xdot)[0] = c.get_continuous_state()[1];
+  (*xdot)[1] = -c.get_numeric_parameter(self.gravity_param_)[0];
+}
+
+void VerticalHopper::CalcCompressionFlow(const HybridSystem& system, const LeafContext& c,
+                                         DerivativeOutput* xdot) {
+  const auto& self = static_cast<const VerticalHopper&>(system);
+  const double w = c.get_numeric_parameter(self.omega_param_)[0];
+  const double b = c.get_numeric_parameter(self.beta_param_)[0];
+  const auto& x = c.get_continuous_state();
+  (*xdot)[0] = x[1];
+  (*xdot)[1] = -w * w * (1.0 + b * b) * x[0] - 2.0 * w * b * x[1];
+}
+
+// Decompression at the frequency omega tau of the cycle record (x_b, t_b, tau, k).
+void VerticalHopper::CalcDecompressionFlow(const HybridSystem& system, const LeafContext& c,
+                                           DerivativeOutput* xdot) {
+  const auto& self = static_cast<const VerticalHopper&>(system);
+  const double w2 = c.get_numeric_parameter(self.omega_param_)[0] * c.get_discrete_state(1)[2];
+  const double b = c.get_numeric_parameter(self.beta_param_)[0];
+  const auto& x = c.get_continuous_state();
+  (*xdot)[0] = x[1];
+  (*xdot)[1] = -w2 * w2 * (1.0 + b * b) * x[0] - 2.0 * w2 * b * x[1];
 }
 
 VerticalHopper::Params VerticalHopper::ReadParams(const LeafContext& c) const {

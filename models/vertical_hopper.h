@@ -146,6 +146,13 @@ class VerticalHopper final : public HybridSystem {
   void WriteState(LeafContext* context, const InitialState& state) const;
   Params ReadParams(const LeafContext& context) const;
   void ApplyBottomReset(LeafContext* context) const;
+  // The modes' flows (HybridSystem::ModeFlowFunction; `system` is this hopper).
+  static void CalcFlightFlow(const HybridSystem& system, const LeafContext& context,
+                             DerivativeOutput* xdot);
+  static void CalcCompressionFlow(const HybridSystem& system, const LeafContext& context,
+                                  DerivativeOutput* xdot);
+  static void CalcDecompressionFlow(const HybridSystem& system, const LeafContext& context,
+                                    DerivativeOutput* xdot);
 
   Params params_;
   InitialState default_state_{};

@@ -105,16 +105,27 @@ std::vector<const HybridSystem::Transition*> HybridSystem::GetActiveTransitions(
 }
 
 int HybridSystem::DeclareMode(std::string name, ModeFlow flow) {
+  return AddMode(std::move(name), std::move(flow), nullptr);
+}
+
+int HybridSystem::DeclareMode(std::string name, ModeFlowFunction flow) {
+  POINCARE_THROW_UNLESS(flow != nullptr, "HybridSystem::DeclareMode(): mode '", name,
+                        "' of system '", GetPathName(), "': the flow function is null.");
+  return AddMode(std::move(name), ModeFlow(), flow);
+}
+
+int HybridSystem::AddMode(std::string name, ModeFlow flow, ModeFlowFunction function) {
   POINCARE_THROW_UNLESS(!name.empty(), "HybridSystem::DeclareMode(): system '", GetPathName(),
                         "': a mode needs a name.");
   for (const Mode& m : modes_)
     POINCARE_THROW_UNLESS(m.name != name, "HybridSystem::DeclareMode(): system '", GetPathName(),
                           "' already has a mode '", name, "'; mode names must be unique.");
-  POINCARE_THROW_UNLESS(static_cast<bool>(flow) || num_continuous_states() == 0,
+  POINCARE_THROW_UNLESS(static_cast<bool>(flow) || function != nullptr ||
+                            num_continuous_states() == 0,
                         "HybridSystem::DeclareMode(): mode '", name, "' of system '",
                         GetPathName(), "' has no flow but the system has ",
                         num_continuous_states(), " continuous states.");
-  modes_.push_back({std::move(name), std::move(flow)});
+  modes_.push_back({std::move(name), std::move(flow), function});
   return num_modes() - 1;
 }
 
@@ -147,15 +158,25 @@ const HybridSystem::Transition& HybridSystem::DeclareTransition(
 }
 
 void HybridSystem::DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const {
-  // The mode read inline (this runs for every derivative); a value that is not a mode
-  // index goes through ReadMode() for its message.
+  // This runs for every derivative: the mode read inline and a flow given as a function
+  // called directly; everything else (a std::function flow, no flow, a value that is not
+  // a mode index) in CalcFlow(), so that this path needs no stack frame. The range check
+  // first makes the cast defined.
   const double value = context.get_discrete_state(0)[0];
-  const bool in_range = value >= 0.0 && value < static_cast<double>(modes_.size());
-  int mode = in_range ? static_cast<int>(value) : -1;
-  if (!in_range || value != mode) mode = ReadMode(context, "HybridSystem::CalcTimeDerivatives()");
-  const ModeFlow& flow = modes_[mode].flow;
-  if (flow) {
-    flow(context, xdot);
+  if (value >= 0.0 && value < static_cast<int>(modes_.size())) {
+    const int mode = static_cast<int>(value);
+    const ModeFlowFunction function = modes_[mode].function;
+    if (value == mode && function != nullptr) return function(*this, context, xdot);
+  }
+  CalcFlow(context, xdot);
+}
+
+void HybridSystem::CalcFlow(const LeafContext& context, DerivativeOutput* xdot) const {
+  const Mode& m = modes_[ReadMode(context, "HybridSystem::CalcTimeDerivatives()")];
+  if (m.function != nullptr) {
+    m.function(*this, context, xdot);
+  } else if (m.flow) {
+    m.flow(context, xdot);
   } else {
     xdot->setZero();
   }

@@ -53,6 +53,11 @@ class HybridSystem : public LeafSystem {
  public:
   /// The flow of one mode: writes x' (already sized) for the context's state.
   using ModeFlow = std::function<void(const LeafContext& context, DerivativeOutput* xdot)>;
+  /// The same as a plain function, which also receives the system (the subclass that
+  /// declared it, to read its members through a static_cast): called directly, without
+  /// type erasure, for models whose derivatives are evaluated millions of times.
+  using ModeFlowFunction = void (*)(const HybridSystem& system, const LeafContext& context,
+                                    DerivativeOutput* xdot);
 
   /// A transition from one mode to another, as declared.
   struct Transition {
@@ -105,6 +110,8 @@ class HybridSystem : public LeafSystem {
   /// Declares a mode with its flow; returns its index. The first mode declared is the
   /// default mode. Names must be unique.
   int DeclareMode(std::string name, ModeFlow flow);
+  /// The same with the flow as a plain function (not null).
+  int DeclareMode(std::string name, ModeFlowFunction flow);
   /// Declares a transition `name` from mode `from` to mode `to`, fired when `guard`
   /// crosses zero in `direction` while the mode is `from`. `reset` (optional) changes the
   /// state before the mode becomes `to`. `options` as LeafSystem::DeclareGuard().
@@ -123,9 +130,13 @@ class HybridSystem : public LeafSystem {
   struct Mode {
     std::string name;
     ModeFlow flow;
+    ModeFlowFunction function = nullptr;  // called instead of `flow` when set
   };
+  int AddMode(std::string name, ModeFlow flow, ModeFlowFunction function);
   void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const final;
   int ReadMode(const LeafContext& context, const char* function) const;
+  // The flow of the context's mode, by whatever means the mode declared it.
+  void CalcFlow(const LeafContext& context, DerivativeOutput* xdot) const;
 
   std::vector<Mode> modes_;
   std::deque<Transition> transitions_;  // stable addresses

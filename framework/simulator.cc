@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "poincare/framework/diagram.h"
+#include "poincare/framework/evaluation_plan.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/leaf_system.h"
 
@@ -88,7 +89,9 @@ Simulator::Simulator(const System& system, SimulatorOptions options)
 
 Simulator::Simulator(const System& system, std::unique_ptr<Context> context,
                      SimulatorOptions options)
-    : system_(&system), context_(std::move(context)) {
+    : system_(&system),
+      context_(std::move(context)),
+      system_is_diagram_(dynamic_cast<const Diagram*>(&system) != nullptr) {
   POINCARE_THROW_UNLESS(context_ != nullptr, "Simulator: the context is null.");
   system.ValidateContext(*context_, "Simulator::Simulator()");
   set_options(options);
@@ -127,6 +130,7 @@ void Simulator::BuildSlots() {
     }
     for (int u = 0; u < static_cast<int>(leaves[k]->periodic_discrete_updates().size()); ++u)
       updates_.push_back({k, u, 0, 0.0});
+    if (!leaves[k]->per_step_updates().empty()) per_step_update_leaves_.push_back(k);
   }
   num_system_slots_ = static_cast<int>(slots_.size());
   for (int k = 0; k < num_system_slots_; ++k)
@@ -151,6 +155,7 @@ void Simulator::ResolveSharedSlots() {
     if (&input == &output) source[k] = slot.shareable_value_of;
   }
   shared_slots_.clear();
+  shared_values_.clear();
   for (int k = 0; k < num_system_slots_; ++k) {
     // Follow a chain (an input guard whose value is carried on to another input guard) to
     // the guard that is evaluated; a loop has none, and its guards are evaluated each.
@@ -159,6 +164,7 @@ void Simulator::ResolveSharedSlots() {
     if (j < 0 || source[j] >= 0) continue;
     slots_[k].value_of = j;
     shared_slots_.push_back(k);
+    shared_values_.push_back({k, j});
   }
 }
 
@@ -316,7 +322,8 @@ Simulator::Statistics Simulator::get_statistics() const {
   return s;
 }
 
-double Simulator::EvaluateSlot(int k) {
+// Inline: it runs for every sampled slot at every sample (only this file calls it).
+inline double Simulator::EvaluateSlot(int k) {
   GuardSlot& slot = slots_[k];
   // An exception leaves through AdvanceTo(), which names this slot (no handler here: one
   // in the hot path costs more than the evaluation's bookkeeping).
@@ -361,6 +368,11 @@ bool Simulator::EvaluateBaseline() {
 }
 
 void Simulator::UpdateSampledSlots() {
+  // The inactive slots read as their constant until this runs again: written here into the
+  // baseline, and into the samples' buffers before the next step's first sample (not now:
+  // an event's group still reads the samples it started from), not by each sample.
+  g_prev_.resize(static_cast<int>(slots_.size()));
+  constants_pending_ = true;
   sampled_slots_.clear();
   constant_slots_.clear();
   per_sample_activity_slots_.clear();
@@ -370,6 +382,7 @@ void Simulator::UpdateSampledSlots() {
     if (slot.value_of >= 0) continue;
     if (slot.activity == Activity::kAtEvents && !slot.active) {
       constant_slots_.push_back(k);
+      g_prev_[k] = slot.inactive_value;
     } else {
       sampled_slots_.push_back(k);
     }
@@ -384,15 +397,15 @@ void Simulator::MarkBaseline() {
 }
 
 bool Simulator::EvaluateAllSlots(Eigen::VectorXd* values) {
-  values->resize(static_cast<int>(slots_.size()));
+  // `values` is g_prev_ or a sample's buffer, sized and with the constant slots written
+  // (UpdateSampledSlots()).
   double zero_if_finite = 0.0;  // g - g is 0 for a finite g and NaN otherwise
   for (int k : sampled_slots_) {
     const double g = EvaluateSlot(k);
     zero_if_finite += g - g;
     (*values)[k] = g;
   }
-  for (int k : constant_slots_) (*values)[k] = slots_[k].inactive_value;
-  for (int k : shared_slots_) (*values)[k] = (*values)[slots_[k].value_of];
+  for (const auto& [k, source] : shared_values_) (*values)[k] = (*values)[source];
   return zero_if_finite == 0.0;
 }
 
@@ -450,10 +463,44 @@ std::optional<SimulatorStatus> Simulator::CheckGuardValues(const Eigen::VectorXd
 }
 
 
+// Inline: it runs for every derivative and guard sample (only this file calls it).
+inline void Simulator::SetContextState(double t, const Eigen::VectorXd& x) {
+  context_->SetTime(t);
+  if (x.size() == context_->num_continuous_states() && context_->is_root()) {
+    context_->SetRootState(x.data());
+  } else {
+    context_->SetContinuousStateVector(x);  // says what is wrong
+  }
+}
+
+void Simulator::EvalDerivatives(void* simulator, double t, const Eigen::VectorXd& x,
+                                Eigen::VectorXd* xdot) {
+  Simulator& self = *static_cast<Simulator*>(simulator);
+  Context& context = *self.context_;
+  self.SetContextState(t, x);
+  self.evaluating_slot_ = -1;
+  try {
+    if (self.plan_ != nullptr) {
+      // What System::CalcTimeDerivatives() does on the root diagram's context, without
+      // re-validating the context (the constructor did) or looking up the plan.
+      if (xdot->size() != x.size()) xdot->resize(x.size());
+      self.plan_->Run(xdot->data());
+    } else {
+      self.system_->CalcTimeDerivatives(context, xdot);
+    }
+  } catch (...) {
+    internal::RethrowWithContext(
+        internal::StrCat("Simulator::AdvanceTo(): at t = ", FormatNumber(t), " s"));
+  }
+}
+
+void Simulator::ResolveDerivativePlan() {
+  plan_ = system_is_diagram_ ? context_->GetDerivativePlan() : nullptr;
+}
+
 void Simulator::SetContextToDense(double t) {
   integrator_->Interpolate(t, &x_work_);
-  context_->SetTime(t);
-  context_->SetContinuousStateVector(x_work_);
+  SetContextState(t, x_work_);
 }
 
 void Simulator::Initialize() {
@@ -462,20 +509,11 @@ void Simulator::Initialize() {
     base_rejected_ += integrator_->num_rejected_steps();
     base_f_evals_ += integrator_->num_derivative_evaluations();
   }
-  OdeFunction f = [this](double t, const Eigen::VectorXd& x, Eigen::VectorXd* xdot) {
-    context_->SetTime(t);
-    context_->SetContinuousStateVector(x);
-    evaluating_slot_ = -1;
-    try {
-      system_->CalcTimeDerivatives(*context_, xdot);
-    } catch (...) {
-      internal::RethrowWithContext(
-          internal::StrCat("Simulator::AdvanceTo(): at t = ", FormatNumber(t), " s"));
-    }
-  };
-  integrator_ = Integrator::Make(options_.scheme, std::move(f), options_.integrator);
+  integrator_ = Integrator::Make(options_.scheme, OdeFunctionPointer{&EvalDerivatives, this},
+                                 options_.integrator);
   stiffness_reported_ = 0;
   ResolveSharedSlots();
+  ResolveDerivativePlan();
   const double t0 = context_->get_time();
   integrator_->Reset(t0, context_->CopyContinuousStateVector());
   // (Update times are offset + k period, which can round a little past the time reached.)
@@ -559,7 +597,7 @@ bool Simulator::ApplyDueDiscreteUpdates(double t) {
 void Simulator::RunPerStepUpdates() {
   last_per_step_time_ = context_->get_time();
   bool ran = false;
-  for (int k = 0; k < context_->num_leaf_contexts(); ++k) {
+  for (int k : per_step_update_leaves_) {
     LeafContext& leaf = context_->GetMutableLeafContext(k);
     for (const auto& update : leaf.get_leaf_system().per_step_updates()) {
       ran = true;
@@ -573,9 +611,11 @@ void Simulator::RunPerStepUpdates() {
       }
     }
   }
+  if (!ran) return;
+  ResolveDerivativePlan();  // an update may have fixed an input (which drops the plan)
   // An update may change the discrete or abstract state that an activity condition reads:
   // a guard that became active starts from its value now (becoming active is no crossing).
-  if (!ran || num_activity_slots_ == 0) return;
+  if (num_activity_slots_ == 0) return;
   bool changed = false;
   for (int k = 0; k < static_cast<int>(slots_.size()); ++k) {
     GuardSlot& slot = slots_[k];
@@ -617,8 +657,7 @@ void Simulator::SampleLogsDense(double t0, double t1) {
     // Put the context back where the caller had it: at t1 (the step end, or an event
     // time inside the step).
     if (t1 == integrator_->time()) {
-      context_->SetTime(t1);
-      context_->SetContinuousStateVector(integrator_->state());
+      SetContextState(t1, integrator_->state());
     } else {
       SetContextToDense(t1);
     }
@@ -859,6 +898,7 @@ void Simulator::ApplyWithheldReset() {
         "Simulator::AdvanceTo(): at t = ", FormatNumber(t), " s, the withheld reset of ",
         DescribeSlot(k)));
   }
+  ResolveDerivativePlan();  // the reset may have fixed an input (which drops the plan)
   // The stop recorded the event with the state before the reset on both sides.
   if (options_.record_events && event_log_.size() > 0)
     event_log_.mutable_last().state_after = context_->CopyContinuousStateVector();
@@ -952,6 +992,7 @@ std::optional<SimulatorStatus> Simulator::FireEarliestGroup(double t0, double a,
       stop_name = slot.name;
     }
   }
+  ResolveDerivativePlan();  // a reset may have fixed an input (which drops the plan)
   integrator_->Reset(t_event, context_->CopyContinuousStateVector());
   if (!EvaluateBaseline()) return CheckGuardValues(g_prev_);
   RearmAfterEvent(group, g_a, t_event);
@@ -1035,6 +1076,8 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
   POINCARE_THROW_UNLESS(std::isfinite(t_final_sec), "Simulator::AdvanceTo(): the end time must "
                         "be finite; it is ", t_final_sec, ".");
   if (needs_initialize_) Initialize();
+  // The context may have been changed through a reference kept from get_mutable_context().
+  ResolveDerivativePlan();
   POINCARE_THROW_UNLESS(t_final_sec >= context_->get_time(), "Simulator::AdvanceTo(): the end "
                         "time ", FormatNumber(t_final_sec), " s is before the current time ",
                         FormatNumber(context_->get_time()), " s.");
@@ -1055,7 +1098,8 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
   }
   for (;;) {
     const double t = context_->get_time();
-    if (NextUpdateTime() <= t + 1e-12 * std::max(1.0, std::abs(t))) {
+    const double next_update = NextUpdateTime();
+    if (next_update <= t + 1e-12 * std::max(1.0, std::abs(t))) {
       ApplyDueDiscreteUpdates(t);
       integrator_->Reset(t, context_->CopyContinuousStateVector());
       if (!EvaluateBaseline()) return Finish(*CheckGuardValues(g_prev_));
@@ -1075,12 +1119,11 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
                            " steps (SimulatorOptions::max_steps) at t = ", FormatNumber(t),
                            " s; raise max_steps, or loosen the tolerances.")));
     }
-    const double t_limit = std::min(t_final_sec, NextUpdateTime());
+    const double t_limit = std::min(t_final_sec, next_update);
     const StepOutcome outcome = integrator_->Step(t_limit);
     ++steps_this_call;
     if (outcome != StepOutcome::kAccepted) {
-      context_->SetTime(integrator_->time());
-      context_->SetContinuousStateVector(integrator_->state());
+      SetContextState(integrator_->time(), integrator_->state());
       if (outcome == StepOutcome::kNonFiniteDerivative)
         return Finish(MakeNonFiniteStatus("the state or its derivative became non-finite"));
       return Finish(MakeStepTooSmallStatus());
@@ -1100,23 +1143,32 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
     // (the latest) by swapping, as every sample writes every slot's value; g_prev_ gets the
     // last one at the end of the step (an event makes a new baseline in it instead).
     g_a_ = g_prev_;
+    if (constants_pending_) {
+      g_work_.resize(num_slots);
+      for (int k : constant_slots_) g_work_[k] = slots_[k].inactive_value;
+      constants_pending_ = false;
+    }
     for (int m = 1; m <= intervals && num_slots > 0; ++m) {
       const double s = m == intervals ? t1 : t0 + (t1 - t0) * m / intervals;
       if (m == intervals) {
-        context_->SetTime(t1);
-        context_->SetContinuousStateVector(integrator_->state());
+        SetContextState(t1, integrator_->state());
       } else {
         SetContextToDense(s);
       }
       if (!EvaluateAllSlots(&g_work_))
         return Finish(*CheckGuardValues(
             g_work_, m == 1 ? t0 : t0 + (t1 - t0) * (m - 1) / intervals));
-      // Only the slots evaluated or sharing a value can fire: the others are inactive.
-      for (int k : firing_candidates_)
-        if (CanFire(k, g_a_[k], g_work_[k])) {
+      // Only the slots evaluated or sharing a value can fire: the others are inactive. Two
+      // values of one strict sign are no crossing in any direction (a product that
+      // underflows to 0, or a NaN, goes through the full test).
+      for (int k : firing_candidates_) {
+        const double before = g_a_[k], after = g_work_[k];
+        if (before * after > 0.0) continue;
+        if (CanFire(k, before, after)) {
           triggered = true;
           break;
         }
+      }
       if (triggered) {
         a = m == 1 ? t0 : t0 + (t1 - t0) * (m - 1) / intervals;
         b = s;
@@ -1135,8 +1187,7 @@ SimulatorStatus Simulator::AdvanceToWithoutContext(double t_final_sec) {
 
     if (!triggered) {
       if (num_slots == 0) {
-        context_->SetTime(t1);
-        context_->SetContinuousStateVector(integrator_->state());
+        SetContextState(t1, integrator_->state());
       }
       g_prev_.swap(g_a_);  // the step end's sample
       if (!integrator_->state().allFinite())

@@ -41,6 +41,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -238,6 +239,14 @@ class Simulator {
     SignalLog log;
   };
 
+  // The integrator's right-hand side (`simulator` is this): sets the root context's time
+  // and state and runs the root diagram's derivative plan directly, or
+  // System::CalcTimeDerivatives() where there is no plan (a leaf, or the plan off).
+  static void EvalDerivatives(void* simulator, double t, const Eigen::VectorXd& x,
+                              Eigen::VectorXd* xdot);
+  // Looks up the root's derivative plan (at Initialize(), at each AdvanceTo() and after
+  // user code that may re-resolve the context's inputs: resets and per-step updates).
+  void ResolveDerivativePlan();
   void BuildSlots();
   // The slot whose value slot k's guard shares (an input guard fed by a guard's output
   // port), or -1.
@@ -264,6 +273,8 @@ class Simulator {
   }
   void CountWaitingSlots();
   bool IsTriggered(int k, double before, double after) const;
+  // The context at time t with the state x (SetTime() and SetContinuousStateVector()).
+  void SetContextState(double t, const Eigen::VectorXd& x);
   void SetContextToDense(double t);
   Crossing IsolateCrossing(int k, double a, double b, double ga, double gb);
   bool IsFarSide(int k, double g) const;
@@ -295,6 +306,8 @@ class Simulator {
   std::unique_ptr<Context> context_;
   SimulatorOptions options_;
   std::unique_ptr<Integrator> integrator_;
+  bool system_is_diagram_ = false;
+  const internal::DerivativePlan* plan_ = nullptr;  // the root's, by ResolveDerivativePlan()
   bool needs_initialize_ = true;
   std::vector<GuardSlot> slots_;
   int num_waiting_ = 0;
@@ -302,12 +315,15 @@ class Simulator {
   int evaluating_slot_ = -1;  // the guard being evaluated, for an exception's message  // slots held, in the band, or to watch for a pass
   int num_system_slots_ = 0;
   std::vector<int> shared_slots_;  // slots that take another slot's value (value_of)
+  std::vector<std::pair<int, int>> shared_values_;  // (k, value_of) of each shared slot
   // By UpdateSampledSlots(): the slots a sample evaluates; those reading as their inactive
   // constant until the next event; those whose condition is read at every sample; and the
   // slots that can fire within a step (evaluated or shared).
   std::vector<int> sampled_slots_, constant_slots_, per_sample_activity_slots_;
   std::vector<int> firing_candidates_;
+  bool constants_pending_ = true;  // g_work_ has not got the constant slots' values yet
   std::vector<UpdateSlot> updates_;
+  std::vector<int> per_step_update_leaves_;  // the leaves that declare per-step updates
   Eigen::VectorXd g_prev_, g_work_;
   Eigen::VectorXd g_a_;  // the sample a crossing in the current step would start from
   Eigen::VectorXd x_work_;

@@ -1,11 +1,21 @@
 #include "poincare/framework/evaluation_plan.h"
 
+#include <algorithm>
+
 #include "poincare/framework/derivative_output.h"
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
 
 namespace poincare {
 namespace internal {
+
+namespace {
+// The source of an input a kernel does not read: its data() is null.
+const Eigen::VectorXd& NoInput() {
+  static const Eigen::VectorXd empty;
+  return empty;
+}
+}  // namespace
 
 DerivativePlan::DerivativePlan(const Context& root) : root_(&root.root_data()) {
   std::unordered_set<const CacheSlot*> added;
@@ -14,11 +24,18 @@ DerivativePlan::DerivativePlan(const Context& root) : root_(&root.root_data()) {
     const LeafSystem& system = leaf.get_leaf_system();
     const int n = system.num_continuous_states();
     if (n == 0) continue;
-    const bool has_kernel = system.derivative_kernel() != nullptr;
-    if (has_kernel) AddInputSources(leaf, nullptr, &added);
-    steps_.push_back({has_kernel ? Kind::kDerivativeKernel : Kind::kDerivativeVirtual, &leaf,
-                      &system, nullptr, -1, root.leaf_continuous_state_offset(k), n});
+    Step step{Kind::kDerivativeVirtual, false, false, 0, 0, system.derivative_kernel(), &system, &leaf,
+              nullptr, -1, root.leaf_continuous_state_offset(k), n, &system, nullptr};
+    if (step.kernel != nullptr) {
+      AddInputSources(leaf, nullptr, &added);
+      step.kind = Kind::kDerivativeKernel;
+      step.first_input = static_cast<int>(sources_.size());
+      step.num_inputs = system.num_input_ports();
+      step.resolved = AddInputPointers(leaf, nullptr, &step.refresh);
+    }
+    steps_.push_back(step);
   }
+  for (Step& step : steps_) step.inputs = pointers_.data() + step.first_input;
 }
 
 void DerivativePlan::AddInputSources(const LeafContext& leaf, const Prerequisites* prerequisites,
@@ -26,33 +43,108 @@ void DerivativePlan::AddInputSources(const LeafContext& leaf, const Prerequisite
   for (int i = 0; i < static_cast<int>(leaf.input_slots_.size()); ++i) {
     if (prerequisites != nullptr && !prerequisites->depends_on_input(i)) continue;
     const InputSlot& source = leaf.input_slots_[i];
-    if (source.entry == nullptr) continue;  // a fixed value
+    if (source.entry == nullptr) continue;  // a fixed value (or none: the reader reports it)
+    if (!added->insert(source.entry).second) continue;
     const LeafSystem& owner = source.owner->get_leaf_system();
     const CacheEntryDeclaration& entry = owner.get_cache_entry(source.cache_index);
-    if (entry.kernel == nullptr) continue;  // computed on demand by its reader
-    if (!added->insert(source.entry).second) continue;
-    // Acyclic: Build() rejected loops through direct feedthrough.
-    AddInputSources(*source.owner, &entry.prerequisites, added);
-    steps_.push_back({Kind::kOutput, source.owner, &owner, source.entry, source.cache_index, 0,
-                      entry.size});
+    Step step{Kind::kOnDemand, false, false, 0, 0, entry.kernel, &owner, source.owner, source.entry,
+              source.cache_index, 0, entry.size, &leaf.get_leaf_system(), nullptr};
+    if (entry.kernel != nullptr) {
+      // Acyclic: Build() rejected loops through direct feedthrough.
+      AddInputSources(*source.owner, &entry.prerequisites, added);
+      step.kind = Kind::kOutput;
+      step.reader = &owner;
+      step.first_input = static_cast<int>(sources_.size());
+      step.num_inputs = owner.num_input_ports();
+      step.resolved = AddInputPointers(*source.owner, &entry.prerequisites, &step.refresh);
+    }
+    steps_.push_back(step);
   }
 }
 
+bool DerivativePlan::AddInputPointers(const LeafContext& leaf, const Prerequisites* prerequisites,
+                                      bool* refresh) {
+  const LeafSystem& system = leaf.get_leaf_system();
+  bool resolved = true;
+  for (int i = 0; i < system.num_input_ports(); ++i) {
+    const bool reads = system.get_input_port(i).get_data_type() == PortDataType::kVector &&
+                       (prerequisites == nullptr || prerequisites->depends_on_input(i));
+    const InputSlot& source = leaf.input_slots_[i];
+    const Eigen::VectorXd* value = &NoInput();
+    if (reads) {
+      if (source.entry != nullptr) {
+        value = &source.entry->vector;
+        const LeafSystem& owner = source.owner->get_leaf_system();
+        if (owner.get_cache_entry(source.cache_index).kernel == nullptr) *refresh = true;
+      } else if (source.fixed_vector != nullptr) {
+        value = source.fixed_vector;
+      } else {
+        resolved = false;  // unconnected: the on-demand path says so
+      }
+    }
+    sources_.push_back(value);
+    pointers_.push_back(value->data());
+  }
+  return resolved;
+}
+
+inline const double* const* DerivativePlan::Inputs(const Step& step) const {
+  if (step.refresh) {
+    const Eigen::VectorXd* const* sources = sources_.data() + step.first_input;
+    for (int i = 0; i < step.num_inputs; ++i) step.inputs[i] = sources[i]->data();
+  }
+  return step.inputs;
+}
+
+inline void DerivativePlan::RunOutput(const Step& step, const std::uint64_t* latest) const {
+  CacheSlot& slot = *step.slot;
+  // CacheSlot::IsValid() with the root's latest epochs looked up for the slot's mask.
+  if (slot.valid && slot.stamp >= latest[slot.mask & 7u]) return;
+  if (!step.resolved) {
+    ComputeCacheSlot(*step.leaf, step.cache_index);
+    return;
+  }
+  // Stamped before the calculation, as LeafContext's on-demand computation does.
+  const std::uint64_t stamp = root_->clock;
+  step.kernel(*step.system, *step.leaf, Inputs(step), slot.vector.data());
+  ++slot.computations;
+  slot.stamp = stamp;
+  slot.valid = true;
+}
+
+inline void DerivativePlan::RunDerivativeKernel(const Step& step, double* xdot) const {
+  if (!step.resolved) {
+    const KernelInputs inputs(*step.leaf, nullptr);
+    step.kernel(*step.system, *step.leaf, inputs.data(), xdot + step.xc_offset);
+    return;
+  }
+  step.kernel(*step.system, *step.leaf, Inputs(step), xdot + step.xc_offset);
+}
+
 void DerivativePlan::Run(double* xdot) const {
+  // The latest epoch of each combination of the root's sources (a slot's mask); with
+  // caching off, a stamp no slot has, so that every output is computed.
+  static_assert(kNumEpochs == 3 && kEpochTime == 0 && kEpochContinuous == 1 &&
+                    kEpochEverything == 2,
+                "one bit of a mask per epoch kind, in this order");
+  const std::uint64_t t = root_->epoch[kEpochTime], c = root_->epoch[kEpochContinuous],
+                      e = root_->epoch[kEpochEverything], tc = std::max(t, c);
+  std::uint64_t latest[8] = {0, t, c, tc, e, std::max(e, t), std::max(e, c), std::max(e, tc)};
+  if (!root_->caching) std::fill(latest, latest + 8, ~std::uint64_t{0});
   const Step* step = steps_.data();
   const Step* const end = step + steps_.size();
   try {  // one handler for the loop, as in Diagram
     for (; step != end; ++step) {
       switch (step->kind) {
         case Kind::kOutput:
+          RunOutput(*step, latest);
+          break;
+        case Kind::kOnDemand:
           if (!step->slot->IsValid(*root_)) ComputeCacheSlot(*step->leaf, step->cache_index);
           break;
-        case Kind::kDerivativeKernel: {
-          const KernelInputs inputs(*step->leaf, nullptr);
-          step->system->derivative_kernel()(*step->system, *step->leaf, inputs.data(),
-                                            xdot + step->xc_offset);
+        case Kind::kDerivativeKernel:
+          RunDerivativeKernel(*step, xdot);
           break;
-        }
         case Kind::kDerivativeVirtual: {
           DerivativeOutput derivatives(xdot + step->xc_offset, step->size, *step->system);
           step->system->DoCalcTimeDerivatives(*step->leaf, &derivatives);
@@ -62,13 +154,19 @@ void DerivativePlan::Run(double* xdot) const {
     }
   } catch (...) {
     RethrowWithContext(
-        StrCat("the time derivatives of system '", step->system->GetPathName(), "'"));
+        StrCat("the time derivatives of system '", step->reader->GetPathName(), "'"));
   }
 }
 
 int DerivativePlan::num_output_steps() const {
   int count = 0;
   for (const Step& step : steps_) count += step.kind == Kind::kOutput;
+  return count;
+}
+
+int DerivativePlan::num_on_demand_steps() const {
+  int count = 0;
+  for (const Step& step : steps_) count += step.kind == Kind::kOnDemand;
   return count;
 }
 

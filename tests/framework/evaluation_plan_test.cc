@@ -71,6 +71,29 @@ std::unique_ptr<Diagram> MakeChain(int n, bool mixed) {
   return builder.Build("chain");
 }
 
+// x' = -x + u with y = tanh(x) through a calc function (no kernel) that assigns a new
+// vector to its value, which moves the value's elements to another allocation each time.
+class MovingOutput final : public LeafSystem {
+ public:
+  MovingOutput() {
+    DeclareVectorInputPort("u", 1);
+    DeclareContinuousState(Eigen::VectorXd::Constant(1, 0.2));
+    DeclareVectorOutputPort(
+        "y", 1,
+        [](const LeafContext& c, Eigen::VectorXd* y) {
+          Eigen::VectorXd fresh(1);
+          fresh[0] = std::tanh(c.get_continuous_state()[0]);
+          *y = std::move(fresh);  // Eigen's move assignment swaps the allocations
+        },
+        Prerequisites::Of({Source::kContinuousState}));
+  }
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
+    (*xdot)[0] = -c.get_continuous_state()[0] + get_input_port(0).Eval(c)[0];
+  }
+};
+
 // A ring of n oscillators (LinearSystem and Mux), as tests/benchmarks/peers' ring.
 std::unique_ptr<Diagram> MakeRing(int n) {
   DiagramBuilder builder;
@@ -131,6 +154,30 @@ TEST(EvaluationPlanTest, ThePlanComputesTheKernelOutputsTheKernelDerivativesRead
   const auto mixed_context = mixed->CreateDefaultContext();
   EXPECT_EQ(mixed_context->GetDerivativePlan()->num_output_steps(), 8);
   EXPECT_EQ(mixed_context->GetDerivativePlan()->num_kernel_derivative_steps(), 4);
+}
+
+TEST(EvaluationPlanTest, AnOutputWithoutAKernelIsEvaluatedWhereItMovedItsValue) {
+  // A kernel lag reads MovingOutput's y, whose calc function moves its elements at every
+  // computation: the plan evaluates it in a step of its own before the lag and reads its
+  // elements where they are now (a pointer kept from an earlier run would read freed
+  // memory). The derivatives equal those without the plan at every state.
+  DiagramBuilder builder;
+  auto* moving = builder.AddNamedSystem("moving", std::make_unique<MovingOutput>());
+  auto* lag = builder.AddNamedSystem("lag", std::make_unique<Lag>(0.4, false));
+  builder.Connect(moving->get_output_port(0), lag->get_input_port(0));
+  builder.Connect(lag->get_output_port(0), moving->get_input_port(0));
+  const auto diagram = builder.Build("loop");
+  auto context = diagram->CreateDefaultContext();
+  ASSERT_NE(context->GetDerivativePlan(), nullptr);
+  EXPECT_EQ(context->GetDerivativePlan()->num_on_demand_steps(), 1);
+  EXPECT_EQ(context->GetDerivativePlan()->num_kernel_derivative_steps(), 1);
+  for (int k = 0; k < 5; ++k) {
+    context->SetContinuousStateVector(Eigen::Vector2d(0.2 + 0.3 * k, 0.9 - 0.1 * k));
+    const Eigen::VectorXd with_plan = Derivatives(*diagram, context.get(), true, true);
+    EXPECT_EQ(with_plan[1], -(0.9 - 0.1 * k) + 0.4 * std::tanh(0.2 + 0.3 * k)) << k;
+    EXPECT_EQ(Derivatives(*diagram, context.get(), false, true), with_plan) << k;
+    context->set_evaluation_plan_enabled(true);
+  }
 }
 
 TEST(EvaluationPlanTest, OutputsThePlanComputedAreValidAfterwards) {

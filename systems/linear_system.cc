@@ -55,14 +55,15 @@ LinearSystem::LinearSystem(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   std::vector<std::string> names;
   for (int i = 0; i < n; ++i) names.push_back(internal::StrCat("x", i));
   DeclareContinuousState(Eigen::VectorXd::Zero(n), std::move(names));
-  DeclareDerivativeKernel(&LinearSystem::CalcDerivatives);
+  const Kernels kernels = SelectKernels(n, m, p);
+  DeclareDerivativeKernel(kernels.derivatives);
   if (m > 0) DeclareVectorInputPort("u", m);
   if (p > 0) {
     // Declared honestly: with D = 0 the output does not read u.
     feedthrough_ = m > 0 && (D_.array() != 0.0).any();
     Prerequisites prerequisites = Prerequisites::Of({Source::kContinuousState});
     if (feedthrough_) prerequisites.AndInput(0);
-    DeclareVectorOutputPort("y", p, &LinearSystem::CalcOutput, std::move(prerequisites));
+    DeclareVectorOutputPort("y", p, kernels.output, std::move(prerequisites));
   }
 }
 
@@ -88,6 +89,67 @@ void LinearSystem::CalcDerivatives(const LeafSystem& system, const LeafContext& 
   if (self.num_inputs() > 0) {
     const Eigen::MatrixXd& B = self.B_;
     internal::MultiplyAsEigen(B.data(), B.rows(), B.cols(), inputs[0], true, xdot);
+  }
+}
+
+template <int N, int M, int P>
+void LinearSystem::CalcOutputFixed(const LeafSystem& system, const LeafContext& context,
+                                   const double* const* inputs, double* y) {
+  const auto& self = static_cast<const LinearSystem&>(system);
+  internal::MultiplyFixedAsEigen<P, N>(self.C_.data(), context.get_continuous_state().data(),
+                                       false, y);
+  if constexpr (M > 0) {
+    if (self.feedthrough_) internal::MultiplyFixedAsEigen<P, M>(self.D_.data(), inputs[0], true, y);
+  }
+}
+
+template <int N, int M>
+void LinearSystem::CalcDerivativesFixed(const LeafSystem& system, const LeafContext& context,
+                                        const double* const* inputs, double* xdot) {
+  const auto& self = static_cast<const LinearSystem&>(system);
+  internal::MultiplyFixedAsEigen<N, N>(self.A_.data(), context.get_continuous_state().data(),
+                                       false, xdot);
+  if constexpr (M > 0) internal::MultiplyFixedAsEigen<N, M>(self.B_.data(), inputs[0], true, xdot);
+}
+
+template <int N, int M, int P>
+LinearSystem::Kernels LinearSystem::FixedKernels() {
+  // No output (p = 0), or a one-row C with more than two columns, which Eigen sums itself
+  // (SumsAsEigen()).
+  if constexpr (P == 0 || (P == 1 && N > 2)) {
+    return {&LinearSystem::CalcOutput, &LinearSystem::CalcDerivativesFixed<N, M>};
+  } else {
+    return {&LinearSystem::CalcOutputFixed<N, M, P>, &LinearSystem::CalcDerivativesFixed<N, M>};
+  }
+}
+
+template <int N, int M>
+LinearSystem::Kernels LinearSystem::SelectKernelsForP(int p) {
+  switch (p) {
+    case 0: return FixedKernels<N, M, 0>();
+    case 1: return FixedKernels<N, M, 1>();
+    case 2: return FixedKernels<N, M, 2>();
+    default: return {&LinearSystem::CalcOutput, &LinearSystem::CalcDerivativesFixed<N, M>};
+  }
+}
+
+template <int N>
+LinearSystem::Kernels LinearSystem::SelectKernelsForM(int m, int p) {
+  switch (m) {
+    case 0: return SelectKernelsForP<N, 0>(p);
+    case 1: return SelectKernelsForP<N, 1>(p);
+    case 2: return SelectKernelsForP<N, 2>(p);
+    default: return {&LinearSystem::CalcOutput, &LinearSystem::CalcDerivatives};
+  }
+}
+
+LinearSystem::Kernels LinearSystem::SelectKernels(int n, int m, int p) {
+  switch (n) {
+    case 1: return SelectKernelsForM<1>(m, p);
+    case 2: return SelectKernelsForM<2>(m, p);
+    case 3: return SelectKernelsForM<3>(m, p);
+    case 4: return SelectKernelsForM<4>(m, p);
+    default: return {&LinearSystem::CalcOutput, &LinearSystem::CalcDerivatives};
   }
 }
 

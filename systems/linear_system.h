@@ -61,6 +61,24 @@ class LinearSystem final : public LeafSystem {
                          const double* const* inputs, double* y);
   static void CalcDerivatives(const LeafSystem& system, const LeafContext& context,
                               const double* const* inputs, double* xdot);
+  // The same for n, m and p known at compile time (the products unrolled, the same sums).
+  template <int N, int M, int P>
+  static void CalcOutputFixed(const LeafSystem& system, const LeafContext& context,
+                              const double* const* inputs, double* y);
+  template <int N, int M>
+  static void CalcDerivativesFixed(const LeafSystem& system, const LeafContext& context,
+                                   const double* const* inputs, double* xdot);
+  struct Kernels {
+    VectorKernel output, derivatives;
+  };
+  // The fixed-size kernels for small n, m, p whose products sum as Eigen's, else the others.
+  static Kernels SelectKernels(int n, int m, int p);
+  template <int N, int M, int P>
+  static Kernels FixedKernels();
+  template <int N, int M>
+  static Kernels SelectKernelsForP(int p);
+  template <int N>
+  static Kernels SelectKernelsForM(int m, int p);
 
   const Eigen::MatrixXd A_, B_, C_, D_;
   bool feedthrough_ = false;  // D has a nonzero element (and there is an input)

@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
 
 #include <unsupported/Eigen/MatrixFunctions>
 #include <gtest/gtest.h>
 
 #include "poincare/framework/diagram_builder.h"
+#include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/simulator.h"
 #include "poincare/systems/gain.h"
@@ -49,6 +51,46 @@ TEST(LinearSystemTest, OutputIsCxPlusDu) {
   context->FixInputPortValue(0, Eigen::VectorXd::Constant(1, 4.0));
   // [1 0; 0 2] [1; 2] + [1; -1] 4 = [5; 0].
   EXPECT_THAT(system.output_port().Eval(*context), IsNear(Eigen::Vector2d(5.0, 0.0), 0.0));
+}
+
+TEST(LinearSystemTest, EveryShapeComputesEigensProductsToTheBit) {
+  // The small shapes have kernels with their sizes fixed at compile time, the others the
+  // general ones; both must give Eigen's x' = A x; x' += B u and y = C x; y += D u exactly.
+  // Random (inexact) values, so a different order of the sums shows in the last bits.
+  std::srand(11);
+  for (int n = 0; n <= 5; ++n) {
+    for (int m = 0; m <= 3; ++m) {
+      for (int p = 0; p <= 3; ++p) {
+        if (n + m + p == 0) continue;
+        for (bool feedthrough : {false, true}) {
+          if (feedthrough && (m == 0 || p == 0)) continue;
+          const Eigen::MatrixXd A = Eigen::MatrixXd::Random(n, n);
+          const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, m);
+          const Eigen::MatrixXd C = Eigen::MatrixXd::Random(p, n);
+          const Eigen::MatrixXd D =
+              feedthrough ? Eigen::MatrixXd(Eigen::MatrixXd::Random(p, m)) : Eigen::MatrixXd::Zero(p, m);
+          const Eigen::VectorXd x = Eigen::VectorXd::Random(n), u = Eigen::VectorXd::Random(m);
+          LinearSystem system(A, B, C, D);
+          system.set_default_state(x);
+          auto context = system.CreateDefaultContext();
+          if (m > 0) context->FixInputPortValue(0, u);
+          const std::string shape = internal::StrCat("n = ", n, ", m = ", m, ", p = ", p,
+                                                     feedthrough ? ", D != 0" : "");
+          Eigen::VectorXd expected(n);
+          expected.noalias() = A * x;
+          expected.noalias() += B * u;
+          Eigen::VectorXd xdot;
+          system.CalcTimeDerivatives(*context, &xdot);
+          EXPECT_EQ(xdot, expected) << shape;
+          if (p == 0) continue;
+          expected.resize(p);
+          expected.noalias() = C * x;
+          if (feedthrough) expected.noalias() += D * u;
+          EXPECT_EQ(system.output_port().Eval(*context), expected) << shape;
+        }
+      }
+    }
+  }
 }
 
 TEST(LinearSystemTest, ZeroDDeclaresNoFeedthrough) {

@@ -17,16 +17,29 @@ Mux::Mux(std::vector<int> input_sizes) {
     DeclareVectorInputPort(internal::StrCat("u", i), input_sizes[i]);
     total += input_sizes[i];
   }
-  DeclareVectorOutputPort(
-      "y", total,
-      [](const LeafSystem& system, const LeafContext&, const double* const* inputs, double* y) {
-        for (int i = 0; i < system.num_input_ports(); ++i) {
-          const int size = system.get_input_port(i).size();
-          for (int k = 0; k < size; ++k) y[k] = inputs[i][k];
-          y += size;
-        }
-      },
-      Prerequisites::Of({Source::kAllInputs}));
+  sizes_ = std::move(input_sizes);
+  VectorKernel kernel = &Mux::CopyVectors;
+  if (total == static_cast<int>(sizes_.size())) {  // scalars: the copies unrolled
+    constexpr VectorKernel kScalars[] = {&Mux::CopyScalars<1>, &Mux::CopyScalars<2>,
+                                         &Mux::CopyScalars<3>, &Mux::CopyScalars<4>};
+    if (total <= 4) kernel = kScalars[total - 1];
+  }
+  DeclareVectorOutputPort("y", total, kernel, Prerequisites::Of({Source::kAllInputs}));
+}
+
+template <int N>
+void Mux::CopyScalars(const LeafSystem&, const LeafContext&, const double* const* inputs,
+                      double* y) {
+  for (int i = 0; i < N; ++i) y[i] = inputs[i][0];
+}
+
+void Mux::CopyVectors(const LeafSystem& system, const LeafContext&, const double* const* inputs,
+                      double* y) {
+  const std::vector<int>& sizes = static_cast<const Mux&>(system).sizes_;
+  for (int i = 0; i < static_cast<int>(sizes.size()); ++i) {
+    for (int k = 0; k < sizes[i]; ++k) y[k] = inputs[i][k];
+    y += sizes[i];
+  }
 }
 
 }  // namespace poincare

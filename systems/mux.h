@@ -34,6 +34,16 @@ class Mux final : public LeafSystem {
 
   const InputPort& input_port(int i) const { return get_input_port(i); }
   const OutputPort& output_port() const { return get_output_port(0); }
+
+ private:
+  // y = (u0, u1, ...) as VectorKernels (leaf_system.h): N scalar inputs, or any sizes.
+  template <int N>
+  static void CopyScalars(const LeafSystem& system, const LeafContext& context,
+                          const double* const* inputs, double* y);
+  static void CopyVectors(const LeafSystem& system, const LeafContext& context,
+                          const double* const* inputs, double* y);
+
+  std::vector<int> sizes_;  // of the inputs, read by the kernel without port lookups
 };
 
 }  // namespace poincare

@@ -24,6 +24,20 @@ TEST(MuxTest, StacksInputsInPortOrder) {
   EXPECT_THAT(mux.output_port().Eval(*context), IsNear(expected, 0.0));
 }
 
+TEST(MuxTest, StacksOneToFiveScalarInputsInPortOrder) {
+  // One to four scalars have copies unrolled for their count, five the general loop.
+  for (int n = 1; n <= 5; ++n) {
+    const Mux mux(std::vector<int>(n, 1));
+    auto context = mux.CreateDefaultContext();
+    Eigen::VectorXd expected(n);
+    for (int i = 0; i < n; ++i) {
+      expected[i] = 1.5 * i - 2.0;
+      context->FixInputPortValue(i, Eigen::VectorXd::Constant(1, expected[i]));
+    }
+    EXPECT_THAT(mux.output_port().Eval(*context), IsNear(expected, 0.0)) << n << " inputs";
+  }
+}
+
 TEST(MuxTest, InputsHaveTheGivenSizes) {
   const Mux mux({2, 1});
   EXPECT_EQ(mux.input_port(0).size(), 2);

@@ -464,7 +464,8 @@ std::optional<SimulatorStatus> Simulator::CheckGuardValues(const Eigen::VectorXd
 
 
 // Inline: it runs for every derivative and guard sample (only this file calls it).
-inline void Simulator::SetContextState(double t, const Eigen::VectorXd& x) {
+inline __attribute__((always_inline)) void Simulator::SetContextState(double t,
+                                                                      const Eigen::VectorXd& x) {
   context_->SetTime(t);
   if (x.size() == context_->num_continuous_states() && context_->is_root()) {
     context_->SetRootState(x.data());

@@ -159,20 +159,23 @@ const HybridSystem::Transition& HybridSystem::DeclareTransition(
 
 void HybridSystem::DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const {
   // This runs for every derivative: the mode read inline and a flow given as a function
-  // called directly; everything else (a std::function flow, no flow, a value that is not
-  // a mode index) in CalcFlow(), so that this path needs no stack frame. The range check
-  // first makes the cast defined.
-  const double value = context.get_discrete_state(0)[0];
+  // called directly, so that this path needs no stack frame; a std::function flow or no
+  // flow in CalcFlow(), and a value that is not a mode index through ReadMode() for its
+  // message. The range check first makes the cast defined.
+  const double value = context.get_discrete_state_groups()[0][0];  // group 0 always exists
   if (value >= 0.0 && value < static_cast<int>(modes_.size())) {
     const int mode = static_cast<int>(value);
-    const ModeFlowFunction function = modes_[mode].function;
-    if (value == mode && function != nullptr) return function(*this, context, xdot);
+    if (value == mode) {
+      const ModeFlowFunction function = modes_[mode].function;
+      if (function != nullptr) return function(*this, context, xdot);
+      return CalcFlow(mode, context, xdot);
+    }
   }
-  CalcFlow(context, xdot);
+  CalcFlow(ReadMode(context, "HybridSystem::CalcTimeDerivatives()"), context, xdot);
 }
 
-void HybridSystem::CalcFlow(const LeafContext& context, DerivativeOutput* xdot) const {
-  const Mode& m = modes_[ReadMode(context, "HybridSystem::CalcTimeDerivatives()")];
+void HybridSystem::CalcFlow(int mode, const LeafContext& context, DerivativeOutput* xdot) const {
+  const Mode& m = modes_[mode];
   if (m.function != nullptr) {
     m.function(*this, context, xdot);
   } else if (m.flow) {

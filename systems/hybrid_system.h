@@ -135,8 +135,8 @@ class HybridSystem : public LeafSystem {
   int AddMode(std::string name, ModeFlow flow, ModeFlowFunction function);
   void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const final;
   int ReadMode(const LeafContext& context, const char* function) const;
-  // The flow of the context's mode, by whatever means the mode declared it.
-  void CalcFlow(const LeafContext& context, DerivativeOutput* xdot) const;
+  // The flow of mode `mode`, by whatever means the mode declared it.
+  void CalcFlow(int mode, const LeafContext& context, DerivativeOutput* xdot) const;
 
   std::vector<Mode> modes_;
   std::deque<Transition> transitions_;  // stable addresses

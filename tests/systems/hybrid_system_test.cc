@@ -163,5 +163,52 @@ TEST(HybridSystemTest, InvalidModeValueInTheContextIsReported) {
               ThrowsWithMessage("system 'clock' holds mode value 7 in discrete-state group 0"));
 }
 
+// Two modes with flows given as functions that read the system they belong to: x' = rate
+// in "slow", 2 rate in "fast"; "speed_up" fires when x rises through 1.
+class FunctionFlowClock final : public HybridSystem {
+ public:
+  FunctionFlowClock() {
+    DeclareContinuousState(Eigen::VectorXd::Zero(1), {"x"});
+    DeclareMode("slow", &Slow);
+    DeclareMode("fast", &Fast);
+    DeclareTransition("speed_up", "slow", "fast", CrossingDirection::kRising,
+                      [](const LeafContext& c) { return c.get_continuous_state()[0] - 1.0; });
+  }
+
+ private:
+  static void Slow(const HybridSystem& system, const LeafContext&, DerivativeOutput* xdot) {
+    (*xdot)[0] = static_cast<const FunctionFlowClock&>(system).rate_;
+  }
+  static void Fast(const HybridSystem& system, const LeafContext&, DerivativeOutput* xdot) {
+    (*xdot)[0] = 2.0 * static_cast<const FunctionFlowClock&>(system).rate_;
+  }
+  double rate_ = 0.5;
+};
+
+TEST(HybridSystemTest, AFlowGivenAsAFunctionIsCalledWithItsSystem) {
+  // x = 0.5 t up to the transition at t = 2 (x = 1), then x = 1 + (t - 2): x(3) = 2, up to
+  // the integrator's rounding (constant derivatives are integrated exactly but for it).
+  FunctionFlowClock clock;
+  Simulator simulator(clock, TightOptions());
+  ASSERT_TRUE(simulator.AdvanceTo(3.0).succeeded());
+  ASSERT_EQ(simulator.get_event_log().size(), 1);
+  EXPECT_NEAR(simulator.get_event_log()[0].time_sec, 2.0, 1e-11);
+  EXPECT_NEAR(simulator.get_context().CopyContinuousStateVector()[0], 2.0, 1e-11);
+  EXPECT_EQ(clock.GetModeName(simulator.get_context()), "fast");
+}
+
+TEST(HybridSystemTest, ANullFlowFunctionIsRejected) {
+  class NullFlow final : public HybridSystem {
+   public:
+    NullFlow() {
+      DeclareContinuousState(Eigen::VectorXd::Zero(1));
+      DeclareMode("a", static_cast<ModeFlowFunction>(nullptr));
+    }
+  };
+  EXPECT_THAT([] { NullFlow system; },
+              ThrowsWithMessage("HybridSystem::DeclareMode\\(\\): mode 'a' of system '.*': the "
+                                "flow function is null"));
+}
+
 }  // namespace
 }  // namespace poincare

@@ -24,8 +24,8 @@ DerivativePlan::DerivativePlan(const Context& root) : root_(&root.root_data()) {
     const LeafSystem& system = leaf.get_leaf_system();
     const int n = system.num_continuous_states();
     if (n == 0) continue;
-    Step step{Kind::kDerivativeVirtual, false, false, 0, 0, system.derivative_kernel(), &system, &leaf,
-              nullptr, -1, root.leaf_continuous_state_offset(k), n, &system, nullptr};
+    Step step{Kind::kDerivativeVirtual, false, false, 0, system.derivative_kernel(), &system,
+              &leaf, nullptr, nullptr, 0, -1, root.leaf_continuous_state_offset(k), n};
     if (step.kernel != nullptr) {
       AddInputSources(leaf, nullptr, &added);
       step.kind = Kind::kDerivativeKernel;
@@ -34,6 +34,7 @@ DerivativePlan::DerivativePlan(const Context& root) : root_(&root.root_data()) {
       step.resolved = AddInputPointers(leaf, nullptr, &step.refresh);
     }
     steps_.push_back(step);
+    readers_.push_back(&system);
   }
   for (Step& step : steps_) step.inputs = pointers_.data() + step.first_input;
 }
@@ -47,18 +48,20 @@ void DerivativePlan::AddInputSources(const LeafContext& leaf, const Prerequisite
     if (!added->insert(source.entry).second) continue;
     const LeafSystem& owner = source.owner->get_leaf_system();
     const CacheEntryDeclaration& entry = owner.get_cache_entry(source.cache_index);
-    Step step{Kind::kOnDemand, false, false, 0, 0, entry.kernel, &owner, source.owner, source.entry,
-              source.cache_index, 0, entry.size, &leaf.get_leaf_system(), nullptr};
+    Step step{Kind::kOnDemand, false, false, 0, entry.kernel, &owner, source.owner, source.entry,
+              nullptr, 0, source.cache_index, 0, entry.size};
+    const LeafSystem* reader = &leaf.get_leaf_system();
     if (entry.kernel != nullptr) {
       // Acyclic: Build() rejected loops through direct feedthrough.
       AddInputSources(*source.owner, &entry.prerequisites, added);
       step.kind = Kind::kOutput;
-      step.reader = &owner;
+      reader = &owner;
       step.first_input = static_cast<int>(sources_.size());
       step.num_inputs = owner.num_input_ports();
       step.resolved = AddInputPointers(*source.owner, &entry.prerequisites, &step.refresh);
     }
     steps_.push_back(step);
+    readers_.push_back(reader);
   }
 }
 
@@ -154,7 +157,8 @@ void DerivativePlan::Run(double* xdot) const {
     }
   } catch (...) {
     RethrowWithContext(
-        StrCat("the time derivatives of system '", step->reader->GetPathName(), "'"));
+        StrCat("the time derivatives of system '", readers_[step - steps_.data()]->GetPathName(),
+               "'"));
   }
 }
 

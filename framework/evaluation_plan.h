@@ -52,22 +52,23 @@ class DerivativePlan {
 
  private:
   enum class Kind : unsigned char { kOutput, kOnDemand, kDerivativeKernel, kDerivativeVirtual };
-  struct Step {
+  // One cache line: the plan of a large diagram is read once per run.
+  struct alignas(64) Step {
     Kind kind;
     bool resolved;     // kOutput, kDerivativeKernel: every input it reads has a source
     bool refresh;      // an input's source may move its elements (see sources_)
-    int first_input;   // its inputs in sources_ and pointers_ (one per input port)
     int num_inputs;
     VectorKernel kernel;
     const LeafSystem* system;
     const LeafContext* leaf;
-    CacheSlot* slot;   // kOutput, kOnDemand: the entry
-    int cache_index;   // kOutput, kOnDemand
-    int xc_offset;     // kDerivative*: the derivatives' segment in the root's
+    CacheSlot* slot;         // kOutput, kOnDemand: the entry
+    const double** inputs;   // kernel steps: &pointers_[first_input], set once made
+    int first_input;         // its inputs in sources_ and pointers_ (one per input port)
+    int cache_index;         // kOutput, kOnDemand
+    int xc_offset;           // kDerivative*: the derivatives' segment in the root's
     int size;
-    const LeafSystem* reader;  // named by an error: the system whose evaluation needs it
-    const double** inputs;     // kernel steps: &pointers_[first_input], set once made
   };
+  static_assert(sizeof(Step) == 64);
   // Adds, in topological order, a step for each output that feeds an input of `leaf` that
   // `prerequisites` lists (every input when null), and for the outputs that feed those.
   void AddInputSources(const LeafContext& leaf, const Prerequisites* prerequisites,
@@ -85,6 +86,8 @@ class DerivativePlan {
 
   const ContextRoot* root_;
   std::vector<Step> steps_;
+  // Per step: the system an error names, the one whose evaluation needs the step.
+  std::vector<const LeafSystem*> readers_;
   // Per kernel step and input port: the vector that holds the input's value (a source
   // slot's or a fixed value), or an empty vector (data() null) for an input not read; and
   // its elements, which the kernel receives. A kernel output's elements and a fixed value's

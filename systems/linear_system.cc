@@ -1,5 +1,6 @@
 #include "poincare/systems/linear_system.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -56,6 +57,11 @@ LinearSystem::LinearSystem(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   for (int i = 0; i < n; ++i) names.push_back(internal::StrCat("x", i));
   DeclareContinuousState(Eigen::VectorXd::Zero(n), std::move(names));
   const Kernels kernels = SelectKernels(n, m, p);
+  if (n <= 4 && m <= 2 && p <= 2) {  // the shapes SelectKernels() may choose fixed kernels for
+    double* out = fixed_;
+    for (const Eigen::MatrixXd* M : {&A_, &B_, &C_, &D_})
+      out = std::copy(M->data(), M->data() + M->size(), out);
+  }
   DeclareDerivativeKernel(kernels.derivatives);
   if (m > 0) DeclareVectorInputPort("u", m);
   if (p > 0) {
@@ -96,20 +102,19 @@ template <int N, int M, int P>
 void LinearSystem::CalcOutputFixed(const LeafSystem& system, const LeafContext& context,
                                    const double* const* inputs, double* y) {
   const auto& self = static_cast<const LinearSystem&>(system);
-  internal::MultiplyFixedAsEigen<P, N>(self.C_.data(), context.get_continuous_state().data(),
-                                       false, y);
+  const double* C = self.fixed_ + N * N + N * M;
+  internal::MultiplyFixedAsEigen<P, N>(C, context.get_continuous_state().data(), false, y);
   if constexpr (M > 0) {
-    if (self.feedthrough_) internal::MultiplyFixedAsEigen<P, M>(self.D_.data(), inputs[0], true, y);
+    if (self.feedthrough_) internal::MultiplyFixedAsEigen<P, M>(C + P * N, inputs[0], true, y);
   }
 }
 
 template <int N, int M>
 void LinearSystem::CalcDerivativesFixed(const LeafSystem& system, const LeafContext& context,
                                         const double* const* inputs, double* xdot) {
-  const auto& self = static_cast<const LinearSystem&>(system);
-  internal::MultiplyFixedAsEigen<N, N>(self.A_.data(), context.get_continuous_state().data(),
-                                       false, xdot);
-  if constexpr (M > 0) internal::MultiplyFixedAsEigen<N, M>(self.B_.data(), inputs[0], true, xdot);
+  const double* A = static_cast<const LinearSystem&>(system).fixed_;
+  internal::MultiplyFixedAsEigen<N, N>(A, context.get_continuous_state().data(), false, xdot);
+  if constexpr (M > 0) internal::MultiplyFixedAsEigen<N, M>(A + N * N, inputs[0], true, xdot);
 }
 
 template <int N, int M, int P>
@@ -129,7 +134,7 @@ LinearSystem::Kernels LinearSystem::SelectKernelsForP(int p) {
     case 0: return FixedKernels<N, M, 0>();
     case 1: return FixedKernels<N, M, 1>();
     case 2: return FixedKernels<N, M, 2>();
-    default: return {&LinearSystem::CalcOutput, &LinearSystem::CalcDerivativesFixed<N, M>};
+    default: return {&LinearSystem::CalcOutput, &LinearSystem::CalcDerivatives};
   }
 }
 

@@ -82,6 +82,11 @@ class LinearSystem final : public LeafSystem {
 
   const Eigen::MatrixXd A_, B_, C_, D_;
   bool feedthrough_ = false;  // D has a nonzero element (and there is an input)
+  // For the fixed-size kernels: A, B, C and D (column-major, each n x n, n x m, p x n,
+  // p x m) in the system itself, next to each other, so that a kernel reads one or two
+  // cache lines instead of four allocations.
+  static constexpr int kFixedElements = 4 * 4 + 4 * 2 + 2 * 4 + 2 * 2;
+  double fixed_[kFixedElements] = {};
 };
 
 }  // namespace poincare

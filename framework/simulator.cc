@@ -474,25 +474,48 @@ inline __attribute__((always_inline)) void Simulator::SetContextState(double t,
   }
 }
 
+namespace {
+// Called in a handler: the exception being handled, with the time of the derivative.
+[[noreturn]] __attribute__((noinline)) void RethrowFromDerivatives(double t) {
+  internal::RethrowWithContext(
+      internal::StrCat("Simulator::AdvanceTo(): at t = ", FormatNumber(t), " s"));
+}
+}  // namespace
+
 void Simulator::EvalDerivatives(void* simulator, double t, const Eigen::VectorXd& x,
                                 Eigen::VectorXd* xdot) {
   Simulator& self = *static_cast<Simulator*>(simulator);
   Context& context = *self.context_;
-  self.SetContextState(t, x);
-  self.evaluating_slot_ = -1;
-  try {
-    if (self.plan_ != nullptr) {
-      // What System::CalcTimeDerivatives() does on the root diagram's context, without
-      // re-validating the context (the constructor did) or looking up the plan.
-      if (xdot->size() != x.size()) xdot->resize(x.size());
+  // Every derivative of a root diagram with a plan: what System::CalcTimeDerivatives()
+  // does on its context, without re-validating the context (the constructor did) or
+  // looking up the plan. Everything else is out of line, so that this path has a small
+  // stack frame.
+  if (self.plan_ != nullptr && x.size() == context.num_continuous_states() &&
+      xdot->size() == x.size() && context.is_root()) {
+    context.SetTime(t);
+    context.SetRootState(x.data());
+    self.evaluating_slot_ = -1;
+    try {
       self.plan_->Run(xdot->data());
-    } else {
-      self.system_->CalcTimeDerivatives(context, xdot);
+    } catch (...) {
+      RethrowFromDerivatives(t);
     }
-  } catch (...) {
-    internal::RethrowWithContext(
-        internal::StrCat("Simulator::AdvanceTo(): at t = ", FormatNumber(t), " s"));
+    return;
   }
+  [&]() __attribute__((noinline)) {
+    self.SetContextState(t, x);
+    self.evaluating_slot_ = -1;
+    try {
+      if (self.plan_ != nullptr) {
+        xdot->resize(x.size());
+        self.plan_->Run(xdot->data());
+      } else {
+        self.system_->CalcTimeDerivatives(context, xdot);
+      }
+    } catch (...) {
+      RethrowFromDerivatives(t);
+    }
+  }();
 }
 
 void Simulator::ResolveDerivativePlan() {

@@ -159,9 +159,8 @@ const HybridSystem::Transition& HybridSystem::DeclareTransition(
 
 void HybridSystem::DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const {
   // This runs for every derivative: the mode read inline and a flow given as a function
-  // called directly, so that this path needs no stack frame; a std::function flow or no
-  // flow in CalcFlow(), and a value that is not a mode index through ReadMode() for its
-  // message. The range check first makes the cast defined.
+  // called directly, everything else in CalcFlow() (a tail call), so that this path needs
+  // no stack frame. The range check first makes the cast defined.
   const double value = context.get_discrete_state_groups()[0][0];  // group 0 always exists
   if (value >= 0.0 && value < static_cast<int>(modes_.size())) {
     const int mode = static_cast<int>(value);
@@ -171,10 +170,11 @@ void HybridSystem::DoCalcTimeDerivatives(const LeafContext& context, DerivativeO
       return CalcFlow(mode, context, xdot);
     }
   }
-  CalcFlow(ReadMode(context, "HybridSystem::CalcTimeDerivatives()"), context, xdot);
+  CalcFlow(-1, context, xdot);
 }
 
 void HybridSystem::CalcFlow(int mode, const LeafContext& context, DerivativeOutput* xdot) const {
+  if (mode < 0) mode = ReadMode(context, "HybridSystem::CalcTimeDerivatives()");
   const Mode& m = modes_[mode];
   if (m.function != nullptr) {
     m.function(*this, context, xdot);

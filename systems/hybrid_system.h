@@ -135,7 +135,8 @@ class HybridSystem : public LeafSystem {
   int AddMode(std::string name, ModeFlow flow, ModeFlowFunction function);
   void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* xdot) const final;
   int ReadMode(const LeafContext& context, const char* function) const;
-  // The flow of mode `mode`, by whatever means the mode declared it.
+  // The flow of mode `mode`, by whatever means the mode declared it; with `mode` -1, of the
+  // mode the context holds, which ReadMode() checks (and reports if it is no mode index).
   void CalcFlow(int mode, const LeafContext& context, DerivativeOutput* xdot) const;
 
   std::vector<Mode> modes_;

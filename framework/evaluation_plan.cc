@@ -37,6 +37,7 @@ DerivativePlan::DerivativePlan(const Context& root) : root_(&root.root_data()) {
     readers_.push_back(&system);
   }
   for (Step& step : steps_) step.inputs = pointers_.data() + step.first_input;
+  num_output_steps_ = num_output_steps();
 }
 
 void DerivativePlan::AddInputSources(const LeafContext& leaf, const Prerequisites* prerequisites,
@@ -130,10 +131,18 @@ void DerivativePlan::Run(double* xdot) const {
   static_assert(kNumEpochs == 3 && kEpochTime == 0 && kEpochContinuous == 1 &&
                     kEpochEverything == 2,
                 "one bit of a mask per epoch kind, in this order");
-  const std::uint64_t t = root_->epoch[kEpochTime], c = root_->epoch[kEpochContinuous],
-                      e = root_->epoch[kEpochEverything], tc = std::max(t, c);
-  std::uint64_t latest[8] = {0, t, c, tc, e, std::max(e, t), std::max(e, c), std::max(e, tc)};
-  if (!root_->caching) std::fill(latest, latest + 8, ~std::uint64_t{0});
+  std::uint64_t latest[8] = {};
+  if (num_output_steps_ > 0) {  // a plan without output steps (most hybrid models) skips it
+    const std::uint64_t t = root_->epoch[kEpochTime], c = root_->epoch[kEpochContinuous],
+                        e = root_->epoch[kEpochEverything], tc = std::max(t, c);
+    if (root_->caching) {
+      const std::uint64_t values[8] = {0, t, c, tc, e, std::max(e, t), std::max(e, c),
+                                       std::max(e, tc)};
+      std::copy(values, values + 8, latest);
+    } else {
+      std::fill(latest, latest + 8, ~std::uint64_t{0});
+    }
+  }
   const Step* step = steps_.data();
   const Step* const end = step + steps_.size();
   try {  // one handler for the loop, as in Diagram

@@ -86,6 +86,7 @@ class DerivativePlan {
 
   const ContextRoot* root_;
   std::vector<Step> steps_;
+  int num_output_steps_ = 0;
   // Per step: the system an error names, the one whose evaluation needs the step.
   std::vector<const LeafSystem*> readers_;
   // Per kernel step and input port: the vector that holds the input's value (a source

@@ -47,7 +47,10 @@
 ///    activity condition of its own, the Simulator evaluates the source guard once and gives
 ///    both the value (a phase estimator's section guard on a hopper's bottom). Each keeps
 ///    its own direction, reset, arming, event records and name: only the evaluation is
-///    shared, and every result is what evaluating both would give.
+///    shared, and every result is what evaluating both would give. The context decides, at
+///    each Simulator::Initialize(): a value fixed on the input (in any context of the tree)
+///    overrides the connection, and then the guard reads that value and is evaluated on its
+///    own.
 
 #include <functional>
 #include <limits>

@@ -230,7 +230,8 @@ class LeafSystem : public System {
   /// Declares a guard whose function is the value of `input_port` (a vector input of size
   /// 1): a section read from another system. If that input is fed by a guard's output port
   /// (DeclareGuardOutputPort()) and this guard has no activity condition, the Simulator
-  /// evaluates the source guard once and gives both its value (guard.h, "Shared values").
+  /// evaluates the source guard once and gives both its value (guard.h, "Shared values"),
+  /// unless a value is fixed on the input: then the guard reads that value.
   /// @throws std::exception if the port is not a vector input of size 1.
   const Guard& DeclareInputGuard(std::string name, CrossingDirection direction, int input_port,
                                  Guard::Reset reset = {}, GuardOptions options = {});

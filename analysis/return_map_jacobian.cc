@@ -1,6 +1,7 @@
 #include "poincare/analysis/return_map_jacobian.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -423,44 +424,106 @@ std::string DescribeStep(const SectionChart& chart, int j, double step) {
                           step > 0 ? "+" : "-", FormatNumber(std::abs(step)));
 }
 
-// The perturbed runs of one set of steps: the columns, and per column the first failure or
-// event change.
+// The perturbed runs of one set of steps: the columns, the step each column used, and per
+// column the first failure or event change.
 struct Columns {
   Eigen::MatrixXd jacobian;
+  Eigen::VectorXd steps;
   std::vector<std::string> failures;
   std::vector<std::string> changes;
 };
 
+// A central difference on a smooth map has one-sided slopes that agree to first order:
+// |P(x + h) + P(x - h) - 2 P(x)| ~ h^2 |P''| is small beside |P(x + h) - P(x - h)| ~ 2 h |P'|.
+// Where the step straddles a jump of the map (a guard grazed within the step: one side sees a
+// crossing pair, the other does not, and the same guard fires far earlier on one side) the two
+// are equal, to the jump's size. The column is taken as straddling when the second
+// difference exceeds half the first by more than the map's noise (a column that P does not
+// depend on is noise on both).
+constexpr double kJumpRatio = 0.5;
+// Halvings of a straddling column's step before it is reported as not smooth: the step ends
+// 2^-6 of the automatic one (1.5 digits of the Jacobian's accuracy lost to its noise at most).
+constexpr int kMaxStepHalvings = 6;
+
+bool StraddlesAJump(const SectionChart& chart, const Eigen::VectorXd& plus,
+                    const Eigen::VectorXd& minus, const Eigen::VectorXd& nominal, double noise,
+                    double* second, double* first) {
+  *second = (chart.Difference(plus, nominal) + chart.Difference(minus, nominal)).cwiseAbs().maxCoeff();
+  *first = chart.Difference(plus, minus).cwiseAbs().maxCoeff();
+  return *second > kJumpRatio * *first + noise;
+}
+
+// The columns of steps `steps`; a column whose step straddles a jump of the map is computed
+// again with half the step, up to max_halvings times (then it is an event change: the map is
+// not smooth there). `noise` bounds the map's own noise in the coordinates' units.
 Columns RunColumns(const ReturnMap& map, const Context& template_context,
                    const Eigen::VectorXd& point, const Eigen::VectorXd& steps,
-                   const EventSequence& nominal_events, int num_threads) {
+                   const ReturnMapResult& nominal, const EventSequence& nominal_events,
+                   double noise, int max_halvings, int num_threads, std::atomic<int>* runs) {
   const int n = static_cast<int>(point.size());
   Columns out;
   out.jacobian.resize(map.to_chart().size(), n);
+  out.steps = steps;
   out.failures.resize(n);
   out.changes.resize(n);
   ParallelFor(n, num_threads, [&](int j) {
-    Eigen::VectorXd image[2];
-    for (int side = 0; side < 2; ++side) {
-      const double step = side == 0 ? steps[j] : -steps[j];
-      Eigen::VectorXd xi = point;
-      xi[j] += step;
-      const ReturnMapResult r = map.Calc(template_context, xi);
-      if (!r.succeeded()) {
-        out.failures[j] = internal::StrCat("the return map failed at ",
-                                           DescribeStep(map.from_chart(), j, step), ": ", r.message);
+    for (int halvings = 0;; ++halvings) {
+      const double h = out.steps[j];
+      Eigen::VectorXd image[2];
+      for (int side = 0; side < 2; ++side) {
+        const double step = side == 0 ? h : -h;
+        Eigen::VectorXd xi = point;
+        xi[j] += step;
+        const ReturnMapResult r = map.Calc(template_context, xi);
+        ++*runs;
+        if (!r.succeeded()) {
+          out.failures[j] = internal::StrCat("the return map failed at ",
+                                             DescribeStep(map.from_chart(), j, step), ": ",
+                                             r.message);
+          return;
+        }
+        const std::string change = DescribeEventSequenceDifference(
+            nominal_events, GetEventSequence(map.get_system(), r));
+        if (!change.empty() && out.changes[j].empty())
+          out.changes[j] = internal::StrCat("a step of ", DescribeStep(map.from_chart(), j, step),
+                                            " changes the events: ", change);
+        image[side] = r.point;
+      }
+      out.jacobian.col(j) = map.to_chart().Difference(image[0], image[1]) / (2.0 * h);
+      if (!out.changes[j].empty()) return;
+      double second = 0.0, first = 0.0;
+      if (!StraddlesAJump(map.to_chart(), image[0], image[1], nominal.point, noise, &second,
+                          &first))
+        return;
+      if (halvings == max_halvings) {
+        out.changes[j] = internal::StrCat(
+            "a step of ", DescribeStep(map.from_chart(), j, h), " (either sign",
+            halvings > 0 ? internal::StrCat(", after ", halvings, " halvings") : std::string(),
+            ") jumps the return map with the same events: |P(x + h) + P(x - h) - 2 P(x)| = ",
+            FormatNumber(second), " is more than half of |P(x + h) - P(x - h)| = ",
+            FormatNumber(first), " (a guard grazed within the step, crossed on one side only)");
         return;
       }
-      const std::string change = DescribeEventSequenceDifference(
-          nominal_events, GetEventSequence(map.get_system(), r));
-      if (!change.empty() && out.changes[j].empty())
-        out.changes[j] = internal::StrCat("a step of ", DescribeStep(map.from_chart(), j, step),
-                                          " changes the events: ", change);
-      image[side] = r.point;
+      out.steps[j] = 0.5 * h;
     }
-    out.jacobian.col(j) = map.to_chart().Difference(image[0], image[1]) / (2.0 * steps[j]);
   });
   return out;
+}
+
+// Whether the map is a discrete-time system's update (no integration).
+bool IsDiscreteMap(const ReturnMap& map) {
+  return map.to_chart().get_section().kind() == PoincareSection::Kind::kDiscreteUpdate &&
+         map.get_system().num_continuous_states() == 0;
+}
+
+// The map's noise in the coordinates' units for the straddling test: 100 eps_sim (the
+// relative error of one simulated return, file comment) times the size of the image.
+double MapNoise(const ReturnMap& map, const ReturnMapResult& nominal) {
+  const double eta = CalcAutomaticRelativeStep(
+      IsDiscreteMap(map) ? nullptr : &map.get_options().simulator, nominal.return_time_sec);
+  const double scale =
+      nominal.point.size() > 0 ? std::max(1.0, nominal.point.cwiseAbs().maxCoeff()) : 1.0;
+  return 100.0 * eta * eta * eta * scale;
 }
 
 std::string FirstNonEmpty(const std::vector<std::string>& list) {
@@ -478,21 +541,19 @@ ReturnMapJacobian CentralDifferences(const ReturnMap& map, const Context& templa
                                      const ReturnMapJacobianOptions& options,
                                      const ReturnMapResult& nominal, int extra_simulations) {
   ReturnMapJacobian out;
-  const bool discrete =
-      map.to_chart().get_section().kind() == PoincareSection::Kind::kDiscreteUpdate &&
-      map.get_system().num_continuous_states() == 0;
   const double eta =
       options.relative_step > 0.0
           ? options.relative_step
-          : CalcAutomaticRelativeStep(discrete ? nullptr : &map.get_options().simulator,
+          : CalcAutomaticRelativeStep(IsDiscreteMap(map) ? nullptr : &map.get_options().simulator,
                                       nominal.return_time_sec);
-  const int n = static_cast<int>(point.size());
   out.relative_step = eta;
-  out.steps = StepsFor(point, eta);
   const EventSequence nominal_events = GetEventSequence(map.get_system(), nominal);
-  Columns fine = RunColumns(map, template_context, point, out.steps, nominal_events,
-                            options.num_threads);
-  out.num_simulations = 2 * n + extra_simulations;
+  std::atomic<int> runs{0};
+  Columns fine = RunColumns(map, template_context, point, StepsFor(point, eta), nominal,
+                            nominal_events, MapNoise(map, nominal), kMaxStepHalvings,
+                            options.num_threads, &runs);
+  out.steps = fine.steps;
+  out.num_simulations = runs + extra_simulations;
   const std::string failure = FirstNonEmpty(fine.failures);
   if (!failure.empty()) {
     out.message = "CalcReturnMapJacobian(): " + failure;
@@ -650,13 +711,15 @@ ReturnMapJacobian ExtrapolateReturnMapJacobian(const ReturnMap& map,
                                                const ReturnMapJacobian& fine) {
   ReturnMapJacobian out = fine;
   const Eigen::VectorXd point = point_in;
-  const int n = static_cast<int>(point.size());
   const EventSequence nominal_events = GetEventSequence(map.get_system(), nominal);
   Eigen::MatrixXd level[2];  // J(h / 2), J(h / 4)
   for (int k = 0; k < 2; ++k) {
+    std::atomic<int> runs{0};
     const Columns columns = RunColumns(map, template_context, point, fine.steps / (2.0 * (k + 1)),
-                                       nominal_events, options.num_threads);
-    out.num_simulations += 2 * n;
+                                       nominal, nominal_events,
+                                       MapNoise(map, nominal), 0,
+                                       options.num_threads, &runs);
+    out.num_simulations += runs;
     std::string why = FirstNonEmpty(columns.failures);
     if (why.empty()) why = FirstNonEmpty(columns.changes);
     if (!why.empty()) {

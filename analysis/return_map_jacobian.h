@@ -21,6 +21,15 @@
 /// Smoothness. Each perturbed run's event sequence (GetEventSequence(), return_map.h) is
 /// compared with the nominal run's; where they differ the map is not smooth at the point and,
 /// with require_same_events, the Jacobian fails saying which coordinate, direction and event.
+/// A map can also jump with the same events: a guard grazed near the orbit (a crossing pair
+/// that a perturbed run has and the nominal run has not) makes the same guard fire much
+/// earlier. A column whose second difference |P(xi + h) + P(xi - h) - 2 P(xi)| exceeds half of
+/// |P(xi + h) - P(xi - h)| (plus 100 eps_sim |P|, the map's noise) straddles such a jump, or is
+/// too curved for its step: it is computed again with half the step, up to 6 times, and then
+/// counts as an event change. On the simplest walker's short gait (a multiplier of 4) the
+/// swing foot leaves the ground 0.65 ms before the stance condition of the heelstrike guard
+/// holds; a start 7e-6 rad lower fires heelstrike 1 s early, and the automatic step
+/// (1.9e-5 rad) is halved.
 ///
 /// Variational equations with saltation matrices (JacobianMethod::kVariational). Along the
 /// simulated orbit the sensitivity Phi = dz(t)/dz(0) of the extended state

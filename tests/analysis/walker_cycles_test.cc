@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 
 #include "poincare/analysis/limit_cycle_finder.h"
+#include "poincare/analysis/return_map.h"
+#include "poincare/analysis/return_map_jacobian.h"
 #include "poincare/testing/matchers.h"
 #include "walker_models.h"
 
@@ -184,6 +186,39 @@ TEST(SimplestWalkerCycleTest, ShortGaitIsUnstableWithAMultiplierOfFour) {
   EXPECT_THAT(s.multipliers, AreNearInAnyOrder(reference.multipliers, 1e-6));
   EXPECT_NEAR(s.multipliers[0].real(), 4.00386, 1e-4);
   EXPECT_FALSE(s.is_stable());
+}
+
+TEST(SimplestWalkerCycleTest, CentralDifferencesStepBackFromTheGrazingBesideTheShortGait) {
+  // On the short gait the swing foot comes out of the ground 0.65 ms before th reaches
+  // -kMinStanceAngle. A start about 7e-6 lower in th leaves it below ground there, so the
+  // heelstrike guard max(2 th - ph, th + 0.05) dips below zero for a moment and the same
+  // guard fires a whole second early (a return of 2.14 s instead of 3.10 s): the map jumps.
+  // The automatic step (1.9e-5 in th) straddles the jump, and 8 guard samples a step see the
+  // dip, with either integrator; the columns must then be computed with shorter steps.
+  const ReferenceCycle reference = FindReferenceCycle(kShortGait);
+  SimplestWalker walker(kSlope);
+  auto context = walker.CreateDefaultContext();
+  const ReturnMapResult on_section =
+      ReturnMap(walker, SimplestWalker::MakeSection(true)).CalcFromContext(*context);
+  ASSERT_TRUE(on_section.succeeded()) << on_section.message;
+  for (IntegrationScheme scheme :
+       {IntegrationScheme::kDormandPrince, IntegrationScheme::kDormandPrince853}) {
+    ReturnMapOptions options;
+    options.simulator = MakeLimitCycleSimulatorOptions();
+    options.simulator.scheme = scheme;
+    options.simulator.guard_samples_per_step = 8;
+    options.min_return_time_sec = 0.5;
+    const ReturnMap map(walker, SimplestWalker::MakeSection(true), options);
+    const ReturnMapJacobian j = CalcReturnMapJacobian(map, *on_section.context, reference.fixed_point);
+    ASSERT_TRUE(j.succeeded) << j.message;
+    EXPECT_TRUE(j.event_change.empty()) << j.event_change;
+    // Halved once or more from eta |th| = 1.9e-5 and 2.0e-5.
+    EXPECT_LT(j.steps[0], 1e-5);
+    EXPECT_LT(j.steps[1], 1.1e-5);
+    // Central differences at h ~ 1e-5 err by ~4e-6 on this strongly curved map (the
+    // reference test above); across the jump the entries were 3715, 3533, -2575, -2449.
+    EXPECT_THAT(j.jacobian, IsNear(reference.jacobian, 1e-5));
+  }
 }
 
 TEST(SimplestWalkerCycleTest, WithoutTheEmbeddingTheStaleSwingLegIsNamedAndNoCycleIsCertified) {

@@ -42,6 +42,10 @@ const char* to_string(LimitCycleTermination termination) {
 
 SimulatorOptions MakeLimitCycleSimulatorOptions() {
   SimulatorOptions options;
+  options.scheme = IntegrationScheme::kDormandPrince853;
+  // DOP853's steps are about 8 times Dormand-Prince 5(4)'s at 1e-12: as many guard samples
+  // per unit of time as 2 a step of the shorter method see the same crossing pairs.
+  options.guard_samples_per_step = 8;
   options.integrator.relative_tolerance = 1e-12;
   options.integrator.absolute_tolerance = 1e-12;
   options.event_time_tolerance_sec = 1e-12;

@@ -97,8 +97,11 @@ enum class LimitCycleTermination {
 /// "NOT_SMOOTH", "INVALID_OPTIONS".
 const char* to_string(LimitCycleTermination termination);
 
-/// The finder's default simulator settings: Dormand-Prince with relative and absolute
-/// tolerance 1e-12, events isolated to 1e-12 s.
+/// The finder's default simulator settings: DOP853 (Dormand-Prince 8(5,3)) with relative and
+/// absolute tolerance 1e-12, 8 guard samples a step, events isolated to 1e-12 s. At these
+/// tolerances DOP853 takes about 8 times fewer steps than Dormand-Prince 5(4) and 3 times
+/// fewer derivatives; the 8 samples keep the time between guard samples what 2 a step of the
+/// shorter method give (docs/performance.md, section 6).
 SimulatorOptions MakeLimitCycleSimulatorOptions();
 
 struct LimitCycleFinderOptions {

@@ -16,7 +16,8 @@
 ///   Dormand-Prince 5(4) at 1e-12 on the coupled hoppers, 4.5x less CPU time. Its steps are
 ///   long: raise SimulatorOptions::guard_samples_per_step (8 rather than 2) or bound the
 ///   spacing (max_guard_sample_spacing_sec) so that a guard crossed and re-crossed within one
-///   step stays visible. Not yet the limit-cycle tools' default (docs/performance.md).
+///   step stays visible. The limit-cycle tools' default (MakeLimitCycleSimulatorOptions(),
+///   with 8 samples a step).
 /// - kDormandPrince for loose tolerances (1e-6 and above), where its cheaper steps win,
 ///   and for the simulator's own default (the seeds' results are computed with it).
 /// - kRadau5 when the dynamics are stiff: fast decaying modes (an electrical time constant,

@@ -608,7 +608,13 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
   const System& system = model->get_system();
   const double duration = values.count("duration") ? values.at("duration")
                                                    : model->default_duration_sec();
-  Simulator simulator(system, model->MakeContext(), MakeLimitCycleSimulatorOptions());
+  // The limit-cycle tools' tolerances, with Dormand-Prince 5(4) rather than their DOP853: the
+  // log keeps every step, and DOP853's steps (about 8 times longer at 1e-12) would make a
+  // coarse table and plot of the trajectory.
+  SimulatorOptions options = MakeLimitCycleSimulatorOptions();
+  options.scheme = IntegrationScheme::kDormandPrince;
+  options.guard_samples_per_step = SimulatorOptions().guard_samples_per_step;
+  Simulator simulator(system, model->MakeContext(), options);
   const bool continuous = system.num_continuous_states() > 0;
   int port_log = -1;
   if (continuous) {

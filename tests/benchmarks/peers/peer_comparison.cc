@@ -86,9 +86,11 @@ struct Args {
   int steps = 10;
   std::string events_file;
   std::vector<int> sizes{1, 10, 100, 1000};
-  // The integrator: "dp5", "dop853" or "radau5". Empty: Dormand-Prince 5(4) for hoppers
-  // and limit-cycle (the rows against the hand-written loop and SciPy's RK45 compare the same
-  // method), Radau5 for dc-motor.
+  // The integrator: "dp5", "dop853" or "radau5" (with the simulator's default 2 guard
+  // samples a step unless --guard-samples). Empty: Dormand-Prince 5(4) for hoppers (the rows
+  // against the hand-written loop and SciPy's RK45 compare the same method), the tool's
+  // default (MakeLimitCycleSimulatorOptions(): DOP853, 8 samples a step) for limit-cycle,
+  // Radau5 for dc-motor.
   std::string scheme;
   int guard_samples = -1;  // SimulatorOptions::guard_samples_per_step; -1: the default
   bool plan = true;        // ring: the diagram's evaluation plan on (--plan 0: off)
@@ -204,10 +206,13 @@ class HandHoppers {
 };
 
 // The tolerances of `poincare simulate coupled-hoppers`.
-// MakeLimitCycleSimulatorOptions() with the integrator `scheme` (as Args::scheme; empty:
-// Dormand-Prince 5(4)).
-SimulatorOptions OptionsWithScheme(const std::string& scheme) {
+// MakeLimitCycleSimulatorOptions() with the integrator `scheme` (as Args::scheme) and the
+// simulator's default guard samples; empty: Dormand-Prince 5(4), or with `tool_default`
+// MakeLimitCycleSimulatorOptions() unchanged.
+SimulatorOptions OptionsWithScheme(const std::string& scheme, bool tool_default = false) {
   SimulatorOptions options = MakeLimitCycleSimulatorOptions();
+  if (scheme.empty() && tool_default) return options;
+  options.guard_samples_per_step = SimulatorOptions().guard_samples_per_step;
   if (scheme == "dp5" || scheme.empty()) options.scheme = IntegrationScheme::kDormandPrince;
   else if (scheme == "dop853") options.scheme = IntegrationScheme::kDormandPrince853;
   else if (scheme == "radau5") options.scheme = IntegrationScheme::kRadau5;
@@ -304,7 +309,7 @@ int RunLimitCycle(const Args& args) {
   const diagrams::CoupledHoppers hoppers;
   const auto context = hoppers.get_diagram().CreateDefaultContext();
   LimitCycleFinderOptions options;
-  options.simulator = OptionsWithScheme(args.scheme);
+  options.simulator = OptionsWithScheme(args.scheme, /*tool_default=*/true);
   if (args.guard_samples >= 0) options.simulator.guard_samples_per_step = args.guard_samples;
   options.section = MakeCoupledHoppersSection();
   options.warmup_crossings = 2;

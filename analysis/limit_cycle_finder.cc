@@ -154,7 +154,18 @@ struct Leg {
   std::shared_ptr<const ReturnMapResult> cached_result;
   Eigen::VectorXd cached_jacobian_point;
   ReturnMapJacobian cached_jacobian;
+  // Single shooting: |r| where Ceres last asked for the Jacobian (-1: not yet).
+  double residual_at_last_jacobian = -1.0;
 };
+
+// Single shooting reuses the last computed Jacobian at a new point (a chord step) while the
+// step taken with it shrank |r| at least this much: near the fixed point that takes one or two
+// more cheap iterations (1 simulation each) instead of a Jacobian (2 n simulations) per
+// iteration. A fresh one is computed after a slower contraction, for the step that the
+// contraction predicts to be the last (so that it is a Newton step, which lands far inside
+// the tolerance as before, not a chord step just inside it), and at the converged point
+// (whose Jacobian gives the multipliers).
+constexpr double kJacobianReuseContraction = 0.25;
 
 struct Shared {
   std::atomic<int> simulations{0};
@@ -222,8 +233,13 @@ bool JacobianOfLeg(Leg* leg, Shared* shared, const ReturnMapJacobianOptions& opt
 // r_i = P_i(xi_i) - xi_{i+1} with its Jacobian blocks (J_i and -I), or P(xi) - xi.
 class LegCost final : public ceres::CostFunction {
  public:
-  LegCost(Leg* leg, Shared* shared, const ReturnMapJacobianOptions& options, bool single)
-      : leg_(leg), shared_(shared), options_(options), single_(single) {
+  LegCost(Leg* leg, Shared* shared, const ReturnMapJacobianOptions& options, bool single,
+          double residual_tolerance)
+      : leg_(leg),
+        shared_(shared),
+        options_(options),
+        single_(single),
+        residual_tolerance_(residual_tolerance) {
     set_num_residuals(leg->map->to_chart().size());
     mutable_parameter_block_sizes()->push_back(leg->map->from_chart().size());
     if (!single) mutable_parameter_block_sizes()->push_back(leg->map->to_chart().size());
@@ -242,7 +258,9 @@ class LegCost final : public ceres::CostFunction {
     if (jacobians == nullptr) return true;
     if (jacobians[0] != nullptr) {
       ReturnMapJacobian jacobian;
-      if (!JacobianOfLeg(leg_, shared_, options_, xi, *run, &jacobian)) return false;
+      if (!ReusableJacobian(Eigen::Map<const Eigen::VectorXd>(residuals, n_to).norm(), &jacobian) &&
+          !JacobianOfLeg(leg_, shared_, options_, xi, *run, &jacobian))
+        return false;
       Eigen::MatrixXd J = jacobian.jacobian;
       if (single_) J -= Eigen::MatrixXd::Identity(n_to, n_from);
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
@@ -260,6 +278,23 @@ class LegCost final : public ceres::CostFunction {
   Shared* shared_;
   ReturnMapJacobianOptions options_;
   bool single_;
+  double residual_tolerance_;
+
+  // Single shooting: the last computed Jacobian, if the chord rule (above) lets it serve at a
+  // point whose residual norm is `residual`. The leg's cache keeps the point it was computed at.
+  bool ReusableJacobian(double residual, ReturnMapJacobian* jacobian) const {
+    if (!single_) return false;
+    std::lock_guard<std::mutex> lock(leg_->mutex);
+    const double before = leg_->residual_at_last_jacobian;
+    leg_->residual_at_last_jacobian = residual;
+    if (residual <= residual_tolerance_ || !(before > 0.0) ||
+        residual > kJacobianReuseContraction * before ||
+        residual * (residual / before) <= residual_tolerance_ ||
+        leg_->cached_jacobian_point.size() == 0)
+      return false;
+    *jacobian = leg_->cached_jacobian;
+    return true;
+  }
 };
 
 class StopWhenConverged final : public ceres::IterationCallback {
@@ -415,7 +450,8 @@ LimitCycleSummary Find(const System& system, const Context& template_context,
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
   for (int i = 0; i < m; ++i) {
-    auto* cost = new LegCost(legs[i].get(), &shared, options.jacobian, m == 1);
+    auto* cost = new LegCost(legs[i].get(), &shared, options.jacobian, m == 1,
+                             options.residual_tolerance);
     if (m == 1) {
       problem.AddResidualBlock(cost, nullptr, nodes[0].data());
     } else {

@@ -40,7 +40,11 @@
 ///
 /// Cost: about (iterations + 1) x m x (1 + 2 n) simulations with central differences (n
 /// coordinates per node), or (iterations + 1) x m x 2 with variational equations (each of them
-/// an integration of n_z^2 more variables). The Jacobian columns of central differences run on
+/// an integration of n_z^2 more variables). Single shooting computes fewer Jacobians: while the
+/// residual shrinks at least 4-fold a step, the last Jacobian serves again (a chord step, one
+/// simulation); a fresh one is computed for the step predicted to be the last (a Newton step,
+/// so the fixed point lands as far inside residual_tolerance as with a Jacobian every step)
+/// and at the fixed point for the multipliers. The Jacobian columns of central differences run on
 /// num_threads threads.
 /// Units: SI (seconds).
 

@@ -40,7 +40,11 @@
 ///
 /// Cost: about (iterations + 1) x m x (1 + 2 n) simulations with central differences (n
 /// coordinates per node), or (iterations + 1) x m x 2 with variational equations (each of them
-/// an integration of n_z^2 more variables). The Jacobian columns of central differences run on
+/// an integration of n_z^2 more variables). Single shooting computes fewer Jacobians: while the
+/// residual shrinks at least 4-fold a step, the last Jacobian serves again (a chord step, one
+/// simulation); a fresh one is computed for the step predicted to be the last (a Newton step,
+/// so the fixed point lands as far inside residual_tolerance as with a Jacobian every step)
+/// and at the fixed point for the multipliers. The Jacobian columns of central differences run on
 /// num_threads threads.
 /// Units: SI (seconds).
 
@@ -97,8 +101,11 @@ enum class LimitCycleTermination {
 /// "NOT_SMOOTH", "INVALID_OPTIONS".
 const char* to_string(LimitCycleTermination termination);
 
-/// The finder's default simulator settings: Dormand-Prince with relative and absolute
-/// tolerance 1e-12, events isolated to 1e-12 s.
+/// The finder's default simulator settings: DOP853 (Dormand-Prince 8(5,3)) with relative and
+/// absolute tolerance 1e-12, 8 guard samples a step, events isolated to 1e-12 s. At these
+/// tolerances DOP853 takes about 8 times fewer steps than Dormand-Prince 5(4) and 3 times
+/// fewer derivatives; the 8 samples keep the time between guard samples what 2 a step of the
+/// shorter method give (docs/performance.md, section 6).
 SimulatorOptions MakeLimitCycleSimulatorOptions();
 
 struct LimitCycleFinderOptions {

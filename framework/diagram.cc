@@ -161,7 +161,13 @@ void Diagram::DispatchCalcTimeDerivatives(const Context& context,
       // The leaf writes straight into its segment of the root's derivative.
       DerivativeOutput leaf_derivatives(derivatives->data() + leaf_xc_offsets_[k], n,
                                         *leaves_[k]);
-      leaves_[k]->DoCalcTimeDerivatives(context.get_leaf_context(k), &leaf_derivatives);
+      // A declared kernel is the leaf's derivatives, as in the plan (leaf_system.h).
+      const LeafSystem& leaf = *leaves_[k];
+      if (leaf.derivative_kernel() != nullptr) {
+        leaf.LeafSystem::DoCalcTimeDerivatives(context.get_leaf_context(k), &leaf_derivatives);
+      } else {
+        leaf.DoCalcTimeDerivatives(context.get_leaf_context(k), &leaf_derivatives);
+      }
     }
   } catch (...) {
     internal::RethrowWithContext(internal::StrCat(

@@ -322,7 +322,14 @@ void LeafSystem::DispatchSetDefaultContext(Context* context) const {
 void LeafSystem::DispatchCalcTimeDerivatives(const Context& context,
                                              DerivativeOutput* derivatives) const {
   try {
-    DoCalcTimeDerivatives(static_cast<const LeafContext&>(context), derivatives);
+    const auto& leaf = static_cast<const LeafContext&>(context);
+    // A declared kernel is the derivatives on every path, as in a diagram's plan, even if a
+    // subclass also overrides DoCalcTimeDerivatives(): the override is not called.
+    if (derivative_kernel_ != nullptr) {
+      LeafSystem::DoCalcTimeDerivatives(leaf, derivatives);
+    } else {
+      DoCalcTimeDerivatives(leaf, derivatives);
+    }
   } catch (...) {
     internal::RethrowWithContext(
         internal::StrCat("the time derivatives of system '", GetPathName(), "'"));

@@ -94,6 +94,24 @@ class MovingOutput final : public LeafSystem {
   }
 };
 
+// x' = 1 through a derivative kernel, and an override of DoCalcTimeDerivatives() that would
+// give 2: the kernel is the derivatives on every path, and the override is not called.
+class KernelAndOverride final : public LeafSystem {
+ public:
+  KernelAndOverride() {
+    DeclareContinuousState(Eigen::VectorXd::Zero(1));
+    DeclareDerivativeKernel(
+        [](const LeafSystem&, const LeafContext&, const double* const*, double* xdot) {
+          xdot[0] = 1.0;
+        });
+  }
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext&, DerivativeOutput* xdot) const final {
+    (*xdot)[0] = 2.0;
+  }
+};
+
 // A ring of n oscillators (LinearSystem and Mux), as tests/benchmarks/peers' ring.
 std::unique_ptr<Diagram> MakeRing(int n) {
   DiagramBuilder builder;
@@ -178,6 +196,21 @@ TEST(EvaluationPlanTest, AnOutputWithoutAKernelIsEvaluatedWhereItMovedItsValue) 
     EXPECT_EQ(Derivatives(*diagram, context.get(), false, true), with_plan) << k;
     context->set_evaluation_plan_enabled(true);
   }
+}
+
+TEST(EvaluationPlanTest, ADeclaredKernelIsTheDerivativesWithAndWithoutThePlan) {
+  KernelAndOverride alone;
+  const auto alone_context = alone.CreateDefaultContext();
+  Eigen::VectorXd xdot;
+  alone.CalcTimeDerivatives(*alone_context, &xdot);
+  EXPECT_EQ(xdot[0], 1.0);
+  DiagramBuilder builder;
+  builder.AddNamedSystem("leaf", std::make_unique<KernelAndOverride>());
+  const auto diagram = builder.Build("one");
+  const auto context = diagram->CreateDefaultContext();
+  EXPECT_EQ(Derivatives(*diagram, context.get(), true, true)[0], 1.0);
+  EXPECT_EQ(Derivatives(*diagram, context.get(), false, true)[0], 1.0);
+  EXPECT_EQ(Derivatives(*diagram, context.get(), false, false)[0], 1.0);
 }
 
 TEST(EvaluationPlanTest, OutputsThePlanComputedAreValidAfterwards) {

@@ -180,10 +180,16 @@ void LeafContext::ComputeEntry(int cache_index) const {
     entry.kernel(*leaf_system_, *this, inputs.data(), value.vector.data());
   } else if (entry.data_type == PortDataType::kVector) {
     entry.calc_vector(*this, &value.vector);
-    POINCARE_THROW_UNLESS(value.vector.size() == entry.size, "LeafSystem: the calc function of ",
-                          entry.name, " of system '", leaf_system_->GetPathName(),
-                          "' resized its value to ", value.vector.size(), "; expected ",
-                          entry.size, ".");
+    if (value.vector.size() != entry.size) {
+      const Eigen::Index written = value.vector.size();
+      // The entry keeps its size, so that the next evaluation computes afresh instead of
+      // failing on what this one left.
+      value.vector = Eigen::VectorXd::Zero(entry.size);
+      internal::ThrowLogicError(internal::StrCat(
+          "LeafSystem: the calc function of ", entry.name, " of system '",
+          leaf_system_->GetPathName(), "' resized its value to ", written, "; expected ",
+          entry.size, "."));
+    }
   } else {
     entry.calc_abstract(*this, value.abstract.get());
   }

@@ -168,5 +168,31 @@ TEST_F(CacheTest, CloneStartsWithSameValuesAndEmptyCache) {
   EXPECT_EQ(probe_->get_output_port(Probe::kOfState).Eval(probe_copy)[0], 4.0);
 }
 
+// y = 4 of size 1, from a calc function that resizes its value to 3 on its first call only.
+class ResizesOnce final : public LeafSystem {
+ public:
+  ResizesOnce() {
+    DeclareVectorOutputPort(
+        "y", 1,
+        [this](const LeafContext&, Eigen::VectorXd* y) {
+          if (calls_++ == 0) y->resize(3);
+          (*y)[0] = 4.0;
+        },
+        Prerequisites::None());
+  }
+
+ private:
+  mutable int calls_ = 0;
+};
+
+TEST(CacheErrorTest, ACalcFunctionThatResizedItsValueOnceFailsOnlyThatEvaluation) {
+  const ResizesOnce system;
+  const auto context = system.CreateDefaultContext();
+  EXPECT_THAT([&] { system.get_output_port(0).Eval(*context); },
+              testing::ThrowsWithMessage("resized its value to 3; expected 1"));
+  EXPECT_THAT(system.get_output_port(0).Eval(*context),
+              IsNear(Eigen::VectorXd::Constant(1, 4.0), 0.0));
+}
+
 }  // namespace
 }  // namespace poincare

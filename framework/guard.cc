@@ -1,5 +1,6 @@
 #include "poincare/framework/guard.h"
 
+#include "poincare/framework/crossing.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/leaf_system.h"
 
@@ -45,17 +46,7 @@ void Guard::ApplyReset(LeafContext* context) const {
 }
 
 bool Guard::IsTriggered(double before, double after) const {
-  const bool falling = before > 0.0 && after <= 0.0;
-  const bool rising = before < 0.0 && after >= 0.0;
-  switch (direction_) {
-    case CrossingDirection::kRising:
-      return rising;
-    case CrossingDirection::kFalling:
-      return falling;
-    case CrossingDirection::kBoth:
-      return rising || falling;
-  }
-  return false;
+  return internal::IsCrossing(direction_, before, after);
 }
 
 std::string Guard::GetDescription() const {

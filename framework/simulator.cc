@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "poincare/framework/crossing.h"
 #include "poincare/framework/diagram.h"
 #include "poincare/framework/evaluation_plan.h"
 #include "poincare/framework/leaf_context.h"
@@ -71,17 +72,7 @@ bool SimulatorOptions::IsValid(std::string* why) const {
 
 // Inline: it runs for every slot that can fire at every sample (only this file calls it).
 inline bool Simulator::IsTriggered(int k, double before, double after) const {
-  const bool falling = before > 0.0 && after <= 0.0;
-  const bool rising = before < 0.0 && after >= 0.0;
-  switch (slots_[k].direction) {
-    case CrossingDirection::kRising:
-      return rising;
-    case CrossingDirection::kFalling:
-      return falling;
-    case CrossingDirection::kBoth:
-      return rising || falling;
-  }
-  return false;
+  return internal::IsCrossing(slots_[k].direction, before, after);
 }
 
 Simulator::Simulator(const System& system, SimulatorOptions options)

@@ -62,6 +62,9 @@ struct ContextRoot {
   Eigen::VectorXd xc;  // the continuous state of every leaf, in leaf order
   std::uint64_t clock = 1;
   std::uint64_t epoch[kNumEpochs] = {1, 1, 1};
+  // Counts leaf-level changes (a leaf's own state, discrete and abstract state, parameters,
+  // fixed inputs, SetFrom()), so that a caller can tell whether a callback changed any.
+  std::uint64_t leaf_changes = 0;
   bool caching = true;
   bool use_plan = true;  // Diagram::CalcTimeDerivatives() runs `plan` on this root
   // Made on first use; dropped when inputs are re-resolved (it holds their slots).

@@ -113,6 +113,7 @@ class RungeKutta4 final : public Integrator {
   }
 
  private:
+  void DoRestartDerivative() final { have_f_ = false; }
   void DoReset() final {
     have_f_ = false;
     h_next_ = options_.fixed_step_sec;
@@ -238,6 +239,7 @@ class DormandPrince final : public AdaptiveIntegrator {
   }
 
  private:
+  void DoRestartDerivative() final { have_f_ = false; }
   void DoReset() final {
     have_f_ = false;
     err_prev_ = 1e-4;
@@ -384,6 +386,11 @@ class DormandPrince853 final : public AdaptiveIntegrator {
     dense_ready_ = true;
   }
 
+  void DoRestartDerivative() final {
+    // The dense output of the last step is made now, from the f it was taken with.
+    if (!dense_ready_ && t_ > t_prev_) PrepareDenseOutput();
+    have_f_ = false;
+  }
   void DoReset() final {
     have_f_ = false;
     dense_ready_ = false;
@@ -525,6 +532,10 @@ class Radau5 final : public AdaptiveIntegrator {
     }
   }
 
+  void DoRestartDerivative() final {
+    have_f_ = false;
+    jacobian_valid_ = false;  // of the f before the change
+  }
   void DoReset() final {
     have_f_ = false;
     have_z_ = false;

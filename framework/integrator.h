@@ -112,6 +112,11 @@ class Integrator {
   void Reset(double t0_sec, const Eigen::VectorXd& x0);
   /// Takes one step ending at or before t_limit_sec (> time()).
   StepOutcome Step(double t_limit_sec);
+  /// Says that f changed at the current point without a jump of the state (a discrete or
+  /// abstract state that f reads was updated between steps): the next step evaluates
+  /// f(time(), state()) again instead of reusing the last step's final stage, and keeps its
+  /// step size. The last step's dense output stays that of the f it was taken with.
+  void RestartDerivative() { DoRestartDerivative(); }
 
   double time() const { return t_; }
   const Eigen::VectorXd& state() const { return x_; }
@@ -171,6 +176,7 @@ class Integrator {
   // toward a detection.
   void CheckStiffness(double h, double df_squared, double dx_squared, double boundary);
   virtual void DoReset() = 0;
+  virtual void DoRestartDerivative() = 0;
   // The dense output at s = (t - t_prev_) / h of the last step, of size h = t_ - t_prev_ > 0.
   virtual void DoInterpolate(double s, double h, Eigen::VectorXd* x) const = 0;
   virtual StepOutcome DoStep(double t_limit_sec) = 0;

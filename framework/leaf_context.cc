@@ -53,6 +53,7 @@ void LeafContext::AttachToRoot(internal::ContextRoot* root, int xc_offset) {
 LeafContext::StateView& LeafContext::GetMutableContinuousState() {
   if (is_root()) {
     root_data().Bump(internal::kEpochContinuous);
+    ++root_data().leaf_changes;
   } else {
     InvalidateSource(Source::kContinuousState);
   }
@@ -66,6 +67,7 @@ void LeafContext::SetContinuousState(const Eigen::Ref<const Eigen::VectorXd>& x)
   xc_ = x;
   if (is_root()) {
     root_data().Bump(internal::kEpochContinuous);
+    ++root_data().leaf_changes;
   } else {
     InvalidateSource(Source::kContinuousState);
   }
@@ -139,6 +141,7 @@ void LeafContext::DoSetFrom(const Context& other) {
 }
 
 void LeafContext::InvalidateAllCacheEntries() const {
+  ++root_data().leaf_changes;
   for (int c = 0; c < static_cast<int>(cache_.size()); ++c) InvalidateEntry(c);
   // Entries that were already invalid did not notify downstream; do it for the outputs.
   if (parent_context() != nullptr)
@@ -149,6 +152,7 @@ void LeafContext::InvalidateAllCacheEntries() const {
 // The callers test `valid` before the call: most entries a walk reaches are invalid
 // already (the walk stops there), and the test is cheaper than the call.
 void LeafContext::InvalidateSource(Source source) const {
+  ++root_data().leaf_changes;
   const int bit = std::countr_zero(static_cast<std::uint32_t>(source));
   for (int c : dependents_->of_source[bit])
     if (cache_[c].valid) InvalidateEntry(c);

@@ -74,9 +74,11 @@ class LeafContext final : public Context {
   void SetNumericParameter(int index, const Eigen::Ref<const Eigen::VectorXd>& value);
 
   const Eigen::VectorXd& EvalVectorOutput(int index) const final {
+    leaf_system_->get_output_port(index);  // throws if `index` is out of range
     return EvalVectorEntry(leaf_system_->output_cache_index(index));
   }
   const AbstractValue& EvalAbstractOutput(int index) const final {
+    leaf_system_->get_output_port(index);  // throws if `index` is out of range
     return EvalAbstractEntry(leaf_system_->output_cache_index(index));
   }
   const Eigen::VectorXd& EvalCacheVector(int cache_index) const;

@@ -257,8 +257,9 @@ class LeafSystem : public System {
 
   /// Declares that `kernel` computes the time derivatives from the context and every vector
   /// input (which it receives evaluated). The default DoCalcTimeDerivatives() calls it, and
-  /// a diagram's evaluation plan calls it directly; a system that declares one does not
-  /// override DoCalcTimeDerivatives().
+  /// a diagram's evaluation plan calls it directly, so the kernel is the system's
+  /// derivatives on every path: an override of DoCalcTimeDerivatives() in a system that
+  /// declares a kernel is not called.
   void DeclareDerivativeKernel(VectorKernel kernel);
 
   /// Computes xdot. The default calls the derivative kernel if one was declared; otherwise

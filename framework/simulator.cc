@@ -121,7 +121,11 @@ void Simulator::BuildSlots() {
     }
     for (int u = 0; u < static_cast<int>(leaves[k]->periodic_discrete_updates().size()); ++u)
       updates_.push_back({k, u, 0, 0.0});
-    if (!leaves[k]->per_step_updates().empty()) per_step_update_leaves_.push_back(k);
+    if (!leaves[k]->per_step_updates().empty()) {
+      per_step_update_leaves_.push_back(k);
+      per_step_update_reaches_f_.push_back(leaves[k]->num_continuous_states() > 0 ||
+                                           leaves[k]->num_output_ports() > 0);
+    }
   }
   num_system_slots_ = static_cast<int>(slots_.size());
   for (int k = 0; k < num_system_slots_; ++k)
@@ -612,8 +616,11 @@ bool Simulator::ApplyDueDiscreteUpdates(double t) {
 void Simulator::RunPerStepUpdates() {
   last_per_step_time_ = context_->get_time();
   bool ran = false;
-  for (int k : per_step_update_leaves_) {
-    LeafContext& leaf = context_->GetMutableLeafContext(k);
+  bool f_changed = false;
+  const internal::ContextRoot& root = context_->root_data();
+  for (std::size_t i = 0; i < per_step_update_leaves_.size(); ++i) {
+    LeafContext& leaf = context_->GetMutableLeafContext(per_step_update_leaves_[i]);
+    const std::uint64_t changes_before = root.leaf_changes;
     for (const auto& update : leaf.get_leaf_system().per_step_updates()) {
       ran = true;
       evaluating_slot_ = -1;
@@ -625,9 +632,21 @@ void Simulator::RunPerStepUpdates() {
             " s, a per-step update of system '", leaf.get_leaf_system().GetPathName(), "'"));
       }
     }
+    if (root.leaf_changes == changes_before) continue;
+    // The integrator holds the state: a change of it here would be lost without a word.
+    POINCARE_THROW_UNLESS(
+        root.xc == integrator_->state(), "Simulator::AdvanceTo(): at t = ",
+        FormatNumber(last_per_step_time_), " s, a per-step update of system '",
+        leaf.get_leaf_system().GetPathName(), "' changed the continuous state; a per-step "
+        "update may change discrete and abstract state only (a jump of the continuous state "
+        "is a guard's reset).");
+    if (per_step_update_reaches_f_[i]) f_changed = true;
   }
   if (!ran) return;
   ResolveDerivativePlan();  // an update may have fixed an input (which drops the plan)
+  // The derivatives may read what changed: the next step must not reuse the last step's
+  // final stage (computed before the change) as its first.
+  if (f_changed) integrator_->RestartDerivative();
   // An update may change the discrete or abstract state that an activity condition reads:
   // a guard that became active starts from its value now (becoming active is no crossing).
   if (num_activity_slots_ == 0) return;

@@ -416,5 +416,94 @@ TEST(SimulatorLogTest, StopPredicateOnTheEventLogStopsWithTheCrossingState) {
   }
 }
 
+// x' = d - x with d a discrete state that a per-step update steps from 0 to 1 at the
+// first step end at or after 0.5 s (group 1 records that time t_s). Closed form:
+// x = 0 until t_s, then x(t) = 1 - exp(-(t - t_s)).
+class SteppedLag final : public LeafSystem {
+ public:
+  explicit SteppedLag(bool change_continuous_state = false) {
+    DeclareContinuousState(1);
+    DeclareDiscreteState(Eigen::VectorXd::Zero(1));
+    DeclareDiscreteState(Eigen::VectorXd::Constant(1, -1.0));
+    DeclarePerStepUpdate([change_continuous_state](LeafContext* context) {
+      if (context->get_time() < 0.5 || context->get_discrete_state(0)[0] == 1.0) return;
+      context->SetDiscreteState(0, Eigen::VectorXd::Ones(1));
+      context->SetDiscreteState(1, Eigen::VectorXd::Constant(1, context->get_time()));
+      if (change_continuous_state) context->GetMutableContinuousState()[0] += 1.0;
+    });
+  }
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext& context,
+                             DerivativeOutput* derivatives) const final {
+    (*derivatives)[0] = context.get_discrete_state(0)[0] - context.get_continuous_state()[0];
+  }
+};
+
+struct SteppedLagRun {
+  double x_final = 0.0, t_switch = 0.0;
+};
+
+SteppedLagRun RunSteppedLag(IntegrationScheme scheme) {
+  SteppedLag lag;
+  SimulatorOptions options = TightOptions();
+  options.scheme = scheme;
+  options.integrator.fixed_step_sec = 1e-3;
+  options.integrator.max_step_sec = 1e-2;  // x = 0 until the switch: no error to limit the step
+  Simulator simulator(lag, options);
+  const auto status = simulator.AdvanceTo(2.0);
+  EXPECT_TRUE(status.succeeded()) << status.FormatMessage();
+  const auto& leaf = dynamic_cast<const LeafContext&>(simulator.get_context());
+  return {leaf.get_continuous_state()[0], leaf.get_discrete_state(1)[0]};
+}
+
+// Before the integrator was told, the first stage after the update reused f from before
+// it: RK4 was off by about h/6 * 1 * exp(-1.5) = 3.7e-5 at h = 1e-3, the adaptive schemes
+// by their first step's share of it.
+TEST(SimulatorPerStepUpdateTest, UpdateThatChangesTheDerivativesRestartsTheFirstStage) {
+  for (const IntegrationScheme scheme :
+       {IntegrationScheme::kRungeKutta4, IntegrationScheme::kDormandPrince,
+        IntegrationScheme::kDormandPrince853, IntegrationScheme::kRadau5}) {
+    const SteppedLagRun run = RunSteppedLag(scheme);
+    ASSERT_GE(run.t_switch, 0.5);
+    ASSERT_LT(run.t_switch, 0.6);
+    // RK4 at h = 1e-3: global error ~ h^4 = 1e-12; the adaptive ones at tolerance 1e-12.
+    EXPECT_NEAR(run.x_final, 1.0 - std::exp(-(2.0 - run.t_switch)), 1e-9)
+        << static_cast<int>(scheme);
+  }
+}
+
+TEST(SimulatorPerStepUpdateTest, UpdateThatChangesTheContinuousStateSaysSo) {
+  SteppedLag lag(/*change_continuous_state=*/true);
+  Simulator simulator(lag, TightOptions());
+  EXPECT_THAT([&] { simulator.AdvanceTo(1.0); },
+              ThrowsWithMessage("changed the continuous state; a per-step update may change "
+                                "discrete and abstract state only"));
+}
+
+// A per-step update whose leaf has no continuous state and no outputs (a logging sink)
+// cannot reach the derivatives: it costs the integrator nothing.
+TEST(SimulatorPerStepUpdateTest, UpdateThatCannotReachTheDerivativesKeepsTheLastStage) {
+  class Counter final : public LeafSystem {
+   public:
+    Counter() {
+      DeclareDiscreteState(Eigen::VectorXd::Zero(1));
+      DeclarePerStepUpdate([](LeafContext* context) {
+        context->SetDiscreteState(0, context->get_discrete_state(0).array() + 1.0);
+      });
+    }
+  };
+  auto count = [](bool with_counter) {
+    DiagramBuilder builder;
+    builder.AddNamedSystem("lag", std::make_unique<SteppedLag>());
+    if (with_counter) builder.AddNamedSystem("counter", std::make_unique<Counter>());
+    auto diagram = builder.Build();
+    Simulator simulator(*diagram, TightOptions());
+    EXPECT_TRUE(simulator.AdvanceTo(2.0).succeeded());
+    return simulator.get_statistics().derivative_evaluations;
+  };
+  EXPECT_EQ(count(true), count(false));
+}
+
 }  // namespace
 }  // namespace poincare

@@ -1,10 +1,12 @@
-// System::ValidateContext(): a context of another system is refused with both systems named.
+// System::ValidateContext(): a context of another system is refused with both systems named;
+// a context's checks on the indices it is given.
 #include <memory>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "poincare/framework/context.h"
+#include "poincare/framework/diagram_builder.h"
 #include "test_systems.h"
 
 namespace poincare {
@@ -32,6 +34,36 @@ TEST(SystemContextTest, AContextOfAnotherSystemWithTheSameNameSaysTheyAreTwoSyst
     FAIL() << "no exception";
   } catch (const std::exception& e) {
     EXPECT_THAT(e.what(), HasSubstr("belongs to system 'world', not to system 'moon'. For"));
+  }
+}
+
+TEST(SystemContextTest, EvalOutputOfAnIndexOutOfRangeNamesTheSystemAndItsOutputs) {
+  test::TestConstant leaf(Eigen::VectorXd::Ones(2));
+  leaf.set_name("source");
+  const std::unique_ptr<Context> context = leaf.CreateDefaultContext();
+  EXPECT_EQ(context->EvalVectorOutput(0), Eigen::VectorXd::Ones(2));
+  for (const int index : {-1, 1}) {
+    try {
+      context->EvalVectorOutput(index);
+      FAIL() << "no exception for index " << index;
+    } catch (const std::exception& e) {
+      EXPECT_THAT(e.what(), HasSubstr("system 'source' has 1 output ports, so index " +
+                                      std::to_string(index) + " is out of range; its outputs "
+                                      "are 'y'"));
+    }
+  }
+  DiagramBuilder builder;
+  builder.ExportOutput(builder.AddNamedSystem("c", std::make_unique<test::TestConstant>(
+                                                       Eigen::VectorXd::Ones(1)))
+                           ->get_output_port(0),
+                       "out");
+  auto diagram = builder.Build("d");
+  const std::unique_ptr<Context> diagram_context = diagram->CreateDefaultContext();
+  try {
+    diagram_context->EvalAbstractOutput(3);
+    FAIL() << "no exception";
+  } catch (const std::exception& e) {
+    EXPECT_THAT(e.what(), HasSubstr("system 'd' has 1 output ports, so index 3 is out of range"));
   }
 }
 

@@ -270,10 +270,7 @@ SemiQuadWalkerPlant::SemiQuadWalkerPlant(const models::SemiQuadOptions& model_op
   DeclareVectorInputPort("torque", 4, {"tau2", "tau3", "tau4", "tau5"});
 
   const Prerequisites state_only = Prerequisites::Of({Source::kContinuousState});
-  DeclareVectorOutputPort(
-      "state", 10,
-      [](const LeafContext& context, Eigen::VectorXd* x) { *x = context.get_continuous_state(); },
-      state_only);
+  DeclareStateOutputPort("state");
   DeclareVectorOutputPort(
       "mode", 1,
       [](const LeafContext& context, Eigen::VectorXd* m) {

@@ -46,9 +46,10 @@ void DerivativePlan::AddInputSources(const LeafContext& leaf, const Prerequisite
     if (prerequisites != nullptr && !prerequisites->depends_on_input(i)) continue;
     const InputSlot& source = leaf.input_slots_[i];
     if (source.entry == nullptr) continue;  // a fixed value (or none: the reader reports it)
-    if (!added->insert(source.entry).second) continue;
     const LeafSystem& owner = source.owner->get_leaf_system();
     const CacheEntryDeclaration& entry = owner.get_cache_entry(source.cache_index);
+    if (entry.state_start >= 0) continue;  // read from the state itself: nothing to compute
+    if (!added->insert(source.entry).second) continue;
     Step step{Kind::kOnDemand, false, false, 0, entry.kernel, &owner, source.owner, source.entry,
               nullptr, 0, source.cache_index, 0, entry.size};
     const LeafSystem* reader = &leaf.get_leaf_system();
@@ -77,9 +78,16 @@ bool DerivativePlan::AddInputPointers(const LeafContext& leaf, const Prerequisit
     const Eigen::VectorXd* value = &NoInput();
     if (reads) {
       if (source.entry != nullptr) {
+        const CacheEntryDeclaration& entry =
+            source.owner->get_leaf_system().get_cache_entry(source.cache_index);
+        if (entry.state_start >= 0) {
+          // A state output: its elements in the root's state, which never move.
+          sources_.push_back(nullptr);
+          pointers_.push_back(source.owner->get_continuous_state().data() + entry.state_start);
+          continue;
+        }
         value = &source.entry->vector;
-        const LeafSystem& owner = source.owner->get_leaf_system();
-        if (owner.get_cache_entry(source.cache_index).kernel == nullptr) *refresh = true;
+        if (entry.kernel == nullptr) *refresh = true;
       } else if (source.fixed_vector != nullptr) {
         value = source.fixed_vector;
       } else {
@@ -95,7 +103,8 @@ bool DerivativePlan::AddInputPointers(const LeafContext& leaf, const Prerequisit
 inline const double* const* DerivativePlan::Inputs(const Step& step) const {
   if (step.refresh) {
     const Eigen::VectorXd* const* sources = sources_.data() + step.first_input;
-    for (int i = 0; i < step.num_inputs; ++i) step.inputs[i] = sources[i]->data();
+    for (int i = 0; i < step.num_inputs; ++i)
+      if (sources[i] != nullptr) step.inputs[i] = sources[i]->data();
   }
   return step.inputs;
 }

@@ -13,6 +13,8 @@
 ///    any evaluation does);
 ///  - an output without a kernel gets a step that evaluates it (computes it if it is not
 ///    valid), as the reader's on-demand evaluation would.
+/// An output that is a segment of its leaf's continuous state (DeclareStateOutputPort())
+/// gets no step: its readers' pointers are the state's elements in the root.
 /// The derivative kernel is then called directly with its input values, writing into its
 /// segment of the root derivative. Each step's input values are found through pointers to
 /// the source values (the source slots' vectors, or fixed values) resolved when the plan is
@@ -90,7 +92,8 @@ class DerivativePlan {
   // Per step: the system an error names, the one whose evaluation needs the step.
   std::vector<const LeafSystem*> readers_;
   // Per kernel step and input port: the vector that holds the input's value (a source
-  // slot's or a fixed value), or an empty vector (data() null) for an input not read; and
+  // slot's or a fixed value), an empty vector (data() null) for an input not read, or null
+  // for a state output (DeclareStateOutputPort(), read in the root's state); and
   // its elements, which the kernel receives. A kernel output's elements and a fixed value's
   // stay where they are while the plan exists (their sizes are the ports'; the plan is
   // dropped when an input is fixed or re-resolved), but a calc function may move its

@@ -81,6 +81,25 @@ OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size, Vect
                              std::move(element_names));
 }
 
+OutputPort& LeafSystem::DeclareStateOutputPort(std::string name, int start, int size,
+                                               std::vector<std::string> element_names) {
+  const int n = num_continuous_states();
+  if (size < 0) size = n - start;
+  POINCARE_THROW_UNLESS(start >= 0 && size >= 0 && start + size <= n,
+                        "LeafSystem::DeclareStateOutputPort(): output port '", name,
+                        "' of system '", GetPathName(), "' is elements [", start, ", ",
+                        start + size, ") of a continuous state of ", n, " elements; declare "
+                        "the continuous state first, and a range within it.");
+  OutputPort& port = AddVectorOutputPort(
+      std::move(name), size,
+      [start, size](const LeafContext& context, Eigen::VectorXd* y) {
+        *y = context.get_continuous_state().segment(start, size);
+      },
+      nullptr, Prerequisites::Of({Source::kContinuousState}), std::move(element_names));
+  cache_entries_[output_cache_index_.back()]->state_start = start;
+  return port;
+}
+
 OutputPort& LeafSystem::AddVectorOutputPort(std::string name, int size, VectorCalc calc,
                                             VectorKernel kernel, Prerequisites prerequisites,
                                             std::vector<std::string> element_names) {
@@ -164,6 +183,15 @@ void LeafSystem::DeclareContinuousState(const Eigen::VectorXd& default_value,
   POINCARE_THROW_UNLESS(names.empty() || static_cast<int>(names.size()) == default_value.size(),
                         "LeafSystem::DeclareContinuousState(): system '", GetPathName(), "' has ",
                         default_value.size(), " states but ", names.size(), " names.");
+  for (const auto& entry : cache_entries_) {
+    POINCARE_THROW_UNLESS(entry->state_start < 0 ||
+                              entry->state_start + entry->size <= default_value.size(),
+                          "LeafSystem::DeclareContinuousState(): system '", GetPathName(),
+                          "': the state output '", entry->name.substr(7), "' is elements [",
+                          entry->state_start, ", ", entry->state_start + entry->size,
+                          "), outside the new continuous state of ", default_value.size(),
+                          " elements.");
+  }
   default_xc_ = default_value;
   xc_names_ = names.empty() ? std::vector<std::string>(default_value.size()) : std::move(names);
 }

@@ -61,6 +61,9 @@ struct CacheEntryDeclaration {
   std::function<void(const LeafContext&, AbstractValue*)> calc_abstract;
   VectorKernel kernel = nullptr;  ///< Computes the vector value instead of calc_vector.
   int output_port_index = -1;     ///< The output port this entry serves, or -1.
+  /// For an output declared with DeclareStateOutputPort(): the first of the continuous
+  /// state's elements it is (its size is `size`); -1 for any other entry.
+  int state_start = -1;
 };
 
 namespace internal {
@@ -163,6 +166,14 @@ class LeafSystem : public System {
   OutputPort& DeclareVectorOutputPort(std::string name, int size, VectorKernel kernel,
                                       Prerequisites prerequisites = Prerequisites::All(),
                                       std::vector<std::string> element_names = {});
+  /// Declares a vector output that is the continuous state's elements [start, start +
+  /// size) (all of them by default), as an integrator's or a plant's state output is. Its
+  /// value is that of an output computed by a copy, and a diagram's evaluation plan gives
+  /// the kernels that read it the state's elements themselves: no computation, no cache
+  /// entry to check. Declare the continuous state first.
+  /// @throws std::exception if the range is not within the continuous state.
+  OutputPort& DeclareStateOutputPort(std::string name, int start = 0, int size = -1,
+                                     std::vector<std::string> element_names = {});
   template <typename T>
   OutputPort& DeclareAbstractOutputPort(std::string name, T model_value,
                                         std::function<void(const LeafContext&, T*)> calc,

@@ -54,10 +54,7 @@ CartPole::CartPole(const Params& params) : params_(params) {
   CheckParams(params_);
   DeclareContinuousState(Eigen::Vector4d::Zero(), {"x", "theta", "x_dot", "theta_dot"});
   DeclareVectorInputPort("force", 1);
-  DeclareVectorOutputPort(
-      "state", 4,
-      [](const LeafContext& context, Eigen::VectorXd* x) { *x = context.get_continuous_state(); },
-      Prerequisites::Of({Source::kContinuousState}), {"x", "theta", "x_dot", "theta_dot"});
+  DeclareStateOutputPort("state", 0, 4, {"x", "theta", "x_dot", "theta_dot"});
 }
 
 Eigen::Matrix2d CartPole::CalcMassMatrix(const Eigen::Ref<const Eigen::VectorXd>& q) const {

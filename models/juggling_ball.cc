@@ -29,13 +29,8 @@ JugglingBall::JugglingBall(const Params& params) : params_(params) {
   DeclareNumericParameter("restitution", Eigen::VectorXd::Constant(1, params.restitution));
   DeclareNumericParameter("gravity", Eigen::VectorXd::Constant(1, params.gravity));
   DeclareVectorInputPort("paddle_velocity", 1, {"pdot"});
-  DeclareVectorOutputPort(
-      "state", 2, [](const LeafContext& c, Eigen::VectorXd* y) { *y = c.get_continuous_state(); },
-      Prerequisites::Of({Source::kContinuousState}), {"b", "bdot"});
-  DeclareVectorOutputPort(
-      "height", 1,
-      [](const LeafContext& c, Eigen::VectorXd* y) { (*y)[0] = c.get_continuous_state()[0]; },
-      Prerequisites::Of({Source::kContinuousState}), {"b"});
+  DeclareStateOutputPort("state", 0, 2, {"b", "bdot"});
+  DeclareStateOutputPort("height", 0, 1, {"b"});
   DeclareVectorOutputPort(
       "period", 1,
       [](const LeafContext& c, Eigen::VectorXd* y) {

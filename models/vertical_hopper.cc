@@ -49,11 +49,7 @@ VerticalHopper::VerticalHopper(const Params& params) : params_(params) {
 
   const Prerequisites state_and_mode =
       Prerequisites::Of({Source::kContinuousState, Source::kDiscreteState});
-  state_port_ = DeclareVectorOutputPort(
-                    "state", 2,
-                    [](const LeafContext& c, Eigen::VectorXd* y) { *y = c.get_continuous_state(); },
-                    Prerequisites::Of({Source::kContinuousState}), {"x", "xdot"})
-                    .get_index();
+  state_port_ = DeclareStateOutputPort("state", 0, 2, {"x", "xdot"}).get_index();
   cycle_port_ = DeclareVectorOutputPort(
                     "cycle", 4,
                     [](const LeafContext& c, Eigen::VectorXd* y) { *y = c.get_discrete_state(1); },

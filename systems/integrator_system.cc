@@ -27,13 +27,7 @@ IntegratorSystem::IntegratorSystem(const Eigen::VectorXd& initial_value) {
   for (int i = 0; i < n; ++i) names.push_back(internal::StrCat("x", i));
   DeclareContinuousState(initial_value, std::move(names));
   DeclareVectorInputPort("u", n);
-  DeclareVectorOutputPort(
-      "y", n,
-      [](const LeafSystem& system, const LeafContext& context, const double* const*, double* y) {
-        const double* x = context.get_continuous_state().data();
-        for (int i = 0; i < system.num_continuous_states(); ++i) y[i] = x[i];
-      },
-      Prerequisites::Of({Source::kContinuousState}));
+  DeclareStateOutputPort("y");
   DeclareDerivativeKernel(
       [](const LeafSystem& system, const LeafContext&, const double* const* inputs, double* xdot) {
         for (int i = 0; i < system.num_continuous_states(); ++i) xdot[i] = inputs[0][i];

@@ -47,6 +47,18 @@ const Eigen::MatrixXd& Validated(const Eigen::MatrixXd& A, const Eigen::MatrixXd
   CheckFinite("D", D);
   return A;
 }
+// s if C = [0 I 0] with the identity in columns s .. s + p - 1 (y is those states), else -1.
+int SelectedStates(const Eigen::MatrixXd& C) {
+  const int p = static_cast<int>(C.rows()), n = static_cast<int>(C.cols());
+  if (p == 0 || p > n) return -1;
+  int start = 0;
+  while (start < n && C(0, start) == 0.0) ++start;
+  if (start + p > n) return -1;
+  for (int i = 0; i < p; ++i)
+    for (int j = 0; j < n; ++j)
+      if (C(i, j) != (j == start + i ? 1.0 : 0.0)) return -1;
+  return start;
+}
 }  // namespace
 
 LinearSystem::LinearSystem(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
@@ -69,7 +81,12 @@ LinearSystem::LinearSystem(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
     feedthrough_ = m > 0 && (D_.array() != 0.0).any();
     Prerequisites prerequisites = Prerequisites::Of({Source::kContinuousState});
     if (feedthrough_) prerequisites.AndInput(0);
-    DeclareVectorOutputPort("y", p, kernels.output, std::move(prerequisites));
+    const int start = feedthrough_ ? -1 : SelectedStates(C_);
+    if (start >= 0) {
+      DeclareStateOutputPort("y", start, p);
+    } else {
+      DeclareVectorOutputPort("y", p, kernels.output, std::move(prerequisites));
+    }
   }
 }
 

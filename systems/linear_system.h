@@ -22,7 +22,11 @@ namespace poincare {
 ///
 /// - Ports: `u` (size m) exists only if m >= 1; `y` (size p) only if p >= 1. `y` depends
 ///   directly on `u` exactly when D has a nonzero element; with D = 0 the output reads only
-///   the state, so the system can close a feedback loop without an algebraic loop.
+///   the state, so the system can close a feedback loop without an algebraic loop. With
+///   D = 0 and C a selection of consecutive states (C = [0 I 0], such as an oscillator's
+///   position out of (position, velocity)), `y` is a state output
+///   (LeafSystem::DeclareStateOutputPort()): exactly those states, read in place by the
+///   kernels of a diagram's evaluation plan.
 /// - State: continuous x (n elements, named "x0" ... "x<n-1>"), default 0, settable with
 ///   set_default_state(). n may be 0 (then y = D u, a static gain).
 /// - Parameters: none. A, B, C and D are fixed at construction, because D decides the

@@ -97,23 +97,9 @@ SimbodyPlant::SimbodyPlant(MultibodyModel model, SimbodyPlantOptions options)
       },
       dynamics_prerequisites);
 
-  const Prerequisites state_only = Prerequisites::Of({Source::kContinuousState});
-  DeclareVectorOutputPort(
-      "state", nq_ + nv_,
-      [](const LeafContext& context, Eigen::VectorXd* x) { *x = context.get_continuous_state(); },
-      state_only, StateNames(model_));
-  DeclareVectorOutputPort(
-      "q", nq_,
-      [this](const LeafContext& context, Eigen::VectorXd* q) {
-        *q = context.get_continuous_state().head(nq_);
-      },
-      state_only, model_.position_names());
-  DeclareVectorOutputPort(
-      "v", nv_,
-      [this](const LeafContext& context, Eigen::VectorXd* v) {
-        *v = context.get_continuous_state().tail(nv_);
-      },
-      state_only, model_.velocity_names());
+  DeclareStateOutputPort("state", 0, nq_ + nv_, StateNames(model_));
+  DeclareStateOutputPort("q", 0, nq_, model_.position_names());
+  DeclareStateOutputPort("v", nq_, nv_, model_.velocity_names());
   DeclareVectorOutputPort(
       "generalized_acceleration", nv_,
       [this](const LeafContext& context, Eigen::VectorXd* vdot) {

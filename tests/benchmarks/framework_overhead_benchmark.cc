@@ -53,6 +53,26 @@ class KernelLag final : public LeafSystem {
   double k_;
 };
 
+// The kernel lag with y = x declared as a state output (as IntegratorSystem's and a
+// selecting LinearSystem's are): the plan gives each derivative kernel its neighbour's
+// state in place, so only the 10 derivative kernels run.
+class StateOutputLag final : public LeafSystem {
+ public:
+  explicit StateOutputLag(double k) : k_(k) {
+    DeclareVectorInputPort("u", 1);
+    DeclareContinuousState(Eigen::VectorXd::Ones(1));
+    DeclareStateOutputPort("y");
+    DeclareDerivativeKernel(
+        [](const LeafSystem& s, const LeafContext& c, const double* const* u, double* xdot) {
+          xdot[0] =
+              -c.get_continuous_state()[0] + static_cast<const StateOutputLag&>(s).k_ * u[0][0];
+        });
+  }
+
+ private:
+  double k_;
+};
+
 // y = constant.
 class Source final : public LeafSystem {
  public:
@@ -108,6 +128,10 @@ void BM_DiagramDerivativesKernelsNoPlan(benchmark::State& state) {
   DiagramDerivatives<KernelLag, false>(state);
 }
 BENCHMARK(BM_DiagramDerivativesKernelsNoPlan);
+void BM_DiagramDerivativesStateOutputs(benchmark::State& state) {
+  DiagramDerivatives<StateOutputLag, true>(state);
+}
+BENCHMARK(BM_DiagramDerivativesStateOutputs);
 
 void BM_HandWrittenDerivatives(benchmark::State& state) {
   Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(kChain, 0.0, 1.0), xdot(kChain);

@@ -194,5 +194,51 @@ TEST(CacheErrorTest, ACalcFunctionThatResizedItsValueOnceFailsOnlyThatEvaluation
               IsNear(Eigen::VectorXd::Constant(1, 4.0), 0.0));
 }
 
+// y = elements [1, 3) of a state of 3, as a state output.
+class StateSegment final : public LeafSystem {
+ public:
+  StateSegment() {
+    DeclareContinuousState(Eigen::Vector3d(1.0, 2.0, 3.0));
+    DeclareStateOutputPort("y", 1, 2);
+  }
+};
+
+TEST(StateOutputTest, IsTheStateSegmentAndFollowsTheState) {
+  const StateSegment system;
+  const auto context = system.CreateDefaultContext();
+  EXPECT_EQ(system.get_output_port(0).size(), 2);
+  EXPECT_THAT(system.get_output_port(0).Eval(*context), IsNear(Eigen::Vector2d(2.0, 3.0), 0.0));
+  context->SetContinuousStateVector(Eigen::Vector3d(-1.0, -2.0, -3.0));
+  EXPECT_THAT(system.get_output_port(0).Eval(*context),
+              IsNear(Eigen::Vector2d(-2.0, -3.0), 0.0));
+  EXPECT_EQ(system.get_cache_entry(system.output_cache_index(0)).state_start, 1);
+}
+
+TEST(StateOutputTest, ARangeOutsideTheStateIsRefusedWithTheRange) {
+  class TooLong final : public LeafSystem {
+   public:
+    TooLong() {
+      set_name("too_long");
+      DeclareContinuousState(2);
+      DeclareStateOutputPort("y", 1, 2);
+    }
+  };
+  EXPECT_THAT([] { TooLong(); },
+              testing::ThrowsWithMessage("output port 'y' of system 'too_long' is elements "
+                                         "\\[1, 3\\) of a continuous state of 2 elements"));
+  class Shrinks final : public LeafSystem {
+   public:
+    Shrinks() {
+      set_name("shrinks");
+      DeclareContinuousState(3);
+      DeclareStateOutputPort("q", 0, 3);
+      DeclareContinuousState(2);
+    }
+  };
+  EXPECT_THAT([] { Shrinks(); },
+              testing::ThrowsWithMessage("system 'shrinks': the state output 'q' is elements "
+                                         "\\[0, 3\\), outside the new continuous state of 2"));
+}
+
 }  // namespace
 }  // namespace poincare

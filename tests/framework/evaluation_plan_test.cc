@@ -158,19 +158,20 @@ TEST(EvaluationPlanTest, DerivativesAreTheSameBitsWithAndWithoutThePlanAndCachin
 }
 
 TEST(EvaluationPlanTest, ThePlanComputesTheKernelOutputsTheKernelDerivativesRead) {
-  // All kernels: the gain, and each lag's output and adder (2 per lag); the source's output
-  // feeds the gain. 1 + 1 + 2 * 5 = 12 output steps, 6 derivative kernels.
+  // All kernels: the gain, and each lag's output and adder (2 per lag); the source's output,
+  // which feeds the gain, is a state output (read in place, no step). 1 + 2 * 5 = 11
+  // output steps, 6 derivative kernels.
   const auto diagram = MakeChain(5, false);
   const auto context = diagram->CreateDefaultContext();
   const internal::DerivativePlan* plan = context->GetDerivativePlan();
   ASSERT_NE(plan, nullptr);
-  EXPECT_EQ(plan->num_output_steps(), 12);
+  EXPECT_EQ(plan->num_output_steps(), 11);
   EXPECT_EQ(plan->num_kernel_derivative_steps(), 6);
   // With the odd lags virtual, what only they read is computed on demand: their inputs'
-  // adders (sum0, sum2) and what feeds only those (lag0's and lag2's outputs). 12 - 4 = 8.
+  // adders (sum0, sum2) and what feeds only those (lag0's and lag2's outputs). 11 - 4 = 7.
   const auto mixed = MakeChain(5, true);
   const auto mixed_context = mixed->CreateDefaultContext();
-  EXPECT_EQ(mixed_context->GetDerivativePlan()->num_output_steps(), 8);
+  EXPECT_EQ(mixed_context->GetDerivativePlan()->num_output_steps(), 7);
   EXPECT_EQ(mixed_context->GetDerivativePlan()->num_kernel_derivative_steps(), 4);
 }
 
@@ -263,6 +264,24 @@ TEST(EvaluationPlanTest, ASubdiagramContextEvaluatesWithoutThePlan) {
   outer->CalcTimeDerivatives(*context, &whole);
   inner.CalcTimeDerivatives(inner_context, &part);
   EXPECT_EQ(part, whole);
+}
+
+TEST(EvaluationPlanTest, AStateOutputIsReadInPlaceWithoutAStep) {
+  // Each oscillator's y = x_0 (C = [1 0], D = 0) is a state output: the plan computes only
+  // the 10 muxes, and the derivatives are the same bits as on demand, at every state.
+  const auto ring = MakeRing(10);
+  const auto context = ring->CreateDefaultContext();
+  const internal::DerivativePlan* plan = context->GetDerivativePlan();
+  ASSERT_NE(plan, nullptr);
+  EXPECT_EQ(plan->num_output_steps(), 10);
+  EXPECT_EQ(plan->num_on_demand_steps(), 0);
+  EXPECT_EQ(plan->num_kernel_derivative_steps(), 10);
+  for (int k = 0; k < 3; ++k) {
+    context->SetContinuousStateVector(Eigen::VectorXd::LinSpaced(20, -1.0 + k, 2.0 * k));
+    const Eigen::VectorXd with_plan = Derivatives(*ring, context.get(), true, true);
+    EXPECT_EQ(Derivatives(*ring, context.get(), false, true), with_plan) << k;
+    EXPECT_EQ(Derivatives(*ring, context.get(), false, false), with_plan) << k;
+  }
 }
 
 TEST(EvaluationPlanTest, RingsAndChainsSimulateToTheSameBitsWithoutThePlanOrCaching) {

@@ -113,6 +113,25 @@ TEST(LinearSystemTest, ZeroDOutputEvaluatesWithoutAnInput) {
   EXPECT_THAT(system.output_port().Eval(*context), IsNear(Eigen::Vector2d(3.0, 2.0), 0.0));
 }
 
+TEST(LinearSystemTest, ASelectionOfStatesWithZeroDIsAStateOutput) {
+  auto state_start = [](const Eigen::MatrixXd& C, const Eigen::MatrixXd& D) {
+    const LinearSystem system(Eigen::Matrix3d::Identity(), Eigen::MatrixXd::Ones(3, 1), C, D);
+    return system.get_cache_entry(system.output_cache_index(0)).state_start;
+  };
+  const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(2, 1);
+  EXPECT_EQ(state_start(Eigen::MatrixXd{{0, 1, 0}, {0, 0, 1}}, zero), 1);
+  EXPECT_EQ(state_start(Eigen::MatrixXd{{1, 0, 0}, {0, 1, 0}}, zero), 0);
+  EXPECT_EQ(state_start(Eigen::MatrixXd{{0, 1, 0}, {1, 0, 0}}, zero), -1);  // a permutation
+  EXPECT_EQ(state_start(Eigen::MatrixXd{{0, 2, 0}, {0, 0, 1}}, zero), -1);  // a gain
+  EXPECT_EQ(state_start(Eigen::MatrixXd{{0, 1, 0}, {0, 0, 1}}, Eigen::MatrixXd{{0}, {1}}), -1);
+  // And the value is those states.
+  LinearSystem system(Eigen::Matrix3d::Identity(), Eigen::MatrixXd::Ones(3, 1),
+                      Eigen::MatrixXd{{0, 1, 0}, {0, 0, 1}}, zero);
+  system.set_default_state(Eigen::Vector3d(4.0, 5.0, 6.0));
+  const auto context = system.CreateDefaultContext();
+  EXPECT_THAT(system.output_port().Eval(*context), IsNear(Eigen::Vector2d(5.0, 6.0), 0.0));
+}
+
 TEST(LinearSystemTest, ZeroDClosesALoopWithAGainWithoutAlgebraicLoop) {
   const Matrices m;
   DiagramBuilder builder;

@@ -453,6 +453,32 @@ bool StraddlesAJump(const SectionChart& chart, const Eigen::VectorXd& plus,
   return *second > kJumpRatio * *first + noise;
 }
 
+// What the two sides' event times say about a jump of the map with the same events: a guard
+// grazed within the step (crossed on one side only, so that an event moves far more than the
+// step moves the state), or a reset or flow that is discontinuous in the state (every event
+// where it was).
+std::string DescribeEventTimeShift(const EventSequence& plus, const EventSequence& minus,
+                                   double h) {
+  double shift = 0.0;
+  size_t worst = 0;
+  for (size_t k = 0; k < std::min(plus.times_sec.size(), minus.times_sec.size()); ++k) {
+    const double d = std::abs(plus.times_sec[k] - minus.times_sec[k]);
+    if (d > shift) {
+      shift = d;
+      worst = k;
+    }
+  }
+  // A smooth map moves event times by about its step (times a rate of order 1); a graze
+  // moves one by a finite time.
+  const double small = 1e3 * std::max(h, 1e-12);
+  if (shift > small)
+    return internal::StrCat("; event ", worst + 1, " ('", plus.names[worst],
+                            "') is ", FormatNumber(shift), " s apart on the two sides: a guard "
+                            "grazed within the step, crossed on one side only");
+  return internal::StrCat("; the two sides' event times are within ", FormatNumber(shift),
+                          " s of each other: a reset or flow discontinuous in the state there");
+}
+
 // The columns of steps `steps`; a column whose step straddles a jump of the map is computed
 // again with half the step, up to max_halvings times (then it is an event change: the map is
 // not smooth there). `noise` bounds the map's own noise in the coordinates' units.
@@ -470,6 +496,7 @@ Columns RunColumns(const ReturnMap& map, const Context& template_context,
     for (int halvings = 0;; ++halvings) {
       const double h = out.steps[j];
       Eigen::VectorXd image[2];
+      EventSequence events[2];
       for (int side = 0; side < 2; ++side) {
         const double step = side == 0 ? h : -h;
         Eigen::VectorXd xi = point;
@@ -482,8 +509,8 @@ Columns RunColumns(const ReturnMap& map, const Context& template_context,
                                              r.message);
           return;
         }
-        const std::string change = DescribeEventSequenceDifference(
-            nominal_events, GetEventSequence(map.get_system(), r));
+        events[side] = GetEventSequence(map.get_system(), r);
+        const std::string change = DescribeEventSequenceDifference(nominal_events, events[side]);
         if (!change.empty() && out.changes[j].empty())
           out.changes[j] = internal::StrCat("a step of ", DescribeStep(map.from_chart(), j, step),
                                             " changes the events: ", change);
@@ -501,7 +528,7 @@ Columns RunColumns(const ReturnMap& map, const Context& template_context,
             halvings > 0 ? internal::StrCat(", after ", halvings, " halvings") : std::string(),
             ") jumps the return map with the same events: |P(x + h) + P(x - h) - 2 P(x)| = ",
             FormatNumber(second), " is more than half of |P(x + h) - P(x - h)| = ",
-            FormatNumber(first), " (a guard grazed within the step, crossed on one side only)");
+            FormatNumber(first), DescribeEventTimeShift(events[0], events[1], h));
         return;
       }
       out.steps[j] = 0.5 * h;

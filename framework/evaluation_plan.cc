@@ -32,6 +32,7 @@ DerivativePlan::DerivativePlan(const Context& root) : root_(&root.root_data()) {
       step.first_input = static_cast<int>(sources_.size());
       step.num_inputs = system.num_input_ports();
       step.resolved = AddInputPointers(leaf, nullptr, &step.refresh);
+      if (step.resolved && !step.refresh) step.kind = Kind::kDerivativeDirect;
     }
     steps_.push_back(step);
     readers_.push_back(&system);
@@ -163,6 +164,14 @@ void DerivativePlan::Run(double* xdot) const {
         case Kind::kOnDemand:
           if (!step->slot->IsValid(*root_)) ComputeCacheSlot(*step->leaf, step->cache_index);
           break;
+        case Kind::kDerivativeDirect:
+          // Consecutive direct steps (most of a plan's derivatives) without the dispatch.
+          for (;;) {
+            step->kernel(*step->system, *step->leaf, step->inputs, xdot + step->xc_offset);
+            if (step + 1 == end || step[1].kind != Kind::kDerivativeDirect) break;
+            ++step;
+          }
+          break;
         case Kind::kDerivativeKernel:
           RunDerivativeKernel(*step, xdot);
           break;
@@ -194,7 +203,8 @@ int DerivativePlan::num_on_demand_steps() const {
 
 int DerivativePlan::num_kernel_derivative_steps() const {
   int count = 0;
-  for (const Step& step : steps_) count += step.kind == Kind::kDerivativeKernel;
+  for (const Step& step : steps_)
+    count += step.kind == Kind::kDerivativeKernel || step.kind == Kind::kDerivativeDirect;
   return count;
 }
 

@@ -53,7 +53,15 @@ class DerivativePlan {
   int num_kernel_derivative_steps() const;
 
  private:
-  enum class Kind : unsigned char { kOutput, kOnDemand, kDerivativeKernel, kDerivativeVirtual };
+  // kDerivativeDirect: a kDerivativeKernel step whose inputs are all resolved and never move
+  // (the common case), called without either test.
+  enum class Kind : unsigned char {
+    kOutput,
+    kOnDemand,
+    kDerivativeKernel,
+    kDerivativeDirect,
+    kDerivativeVirtual
+  };
   // One cache line: the plan of a large diagram is read once per run.
   struct alignas(64) Step {
     Kind kind;

@@ -184,6 +184,49 @@ TEST(KickedOscillatorLimitCycleTest, CentralDifferencesAndVariationalJacobiansAg
       *context, 5);
 }
 
+// The kicked oscillator with a step in its kick: v <- v - c / (1 + v^2) + (v > v_step ? 0.5 :
+// 0). Its map on the kick is discontinuous where the pre-kick velocity is v_step, with the
+// same events on both sides (the kick recurs after T_d whatever v is).
+class SteppedKickOscillator final : public LeafSystem {
+ public:
+  SteppedKickOscillator(double zeta, double c, double v_step) : zeta_(zeta) {
+    DeclareContinuousState(Eigen::Vector2d(1.0, 0.0), {"x", "v"});
+    DeclareGuard(
+        "kick", CrossingDirection::kFalling,
+        [](const LeafContext& ctx) { return ctx.get_continuous_state()[0]; },
+        [c, v_step](LeafContext* ctx) {
+          auto& x = ctx->GetMutableContinuousState();
+          x[1] = x[1] - c / (1.0 + x[1] * x[1]) + (x[1] > v_step ? 0.5 : 0.0);
+        });
+  }
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext& ctx, DerivativeOutput* xdot) const final {
+    (*xdot)[0] = ctx.get_continuous_state()[1];
+    (*xdot)[1] = -ctx.get_continuous_state()[0] - 2.0 * zeta_ * ctx.get_continuous_state()[1];
+  }
+  double zeta_;
+};
+
+TEST(KickedOscillatorLimitCycleTest, AJumpOfTheResetIsNamedAsOneWithTheSameEventTimes) {
+  const double zeta = 0.1, v_step = -0.3;
+  SteppedKickOscillator osc(zeta, 1.0, v_step);
+  auto context = osc.CreateDefaultContext();
+  const ReturnMap map(osc, PoincareSection::AtGuard("kick").AddContinuousCoordinate("v"),
+                      {.simulator = MakeLimitCycleSimulatorOptions(), .min_return_time_sec = 1.0});
+  const ReturnMapResult on_section = map.CalcFromContext(*context);
+  ASSERT_TRUE(on_section.succeeded()) << on_section.message;
+  // The post-kick v whose next pre-kick v (after the contraction rho) is the step.
+  const Eigen::VectorXd point =
+      Eigen::VectorXd::Constant(1, v_step / KickedOscillator::Contraction(zeta));
+  const ReturnMapJacobian fd =
+      CalcReturnMapJacobian(map, *on_section.context, point, ReturnMapJacobianOptions{});
+  EXPECT_FALSE(fd.succeeded);
+  EXPECT_TRUE(fd.not_smooth);
+  EXPECT_THAT(fd.message, ::testing::HasSubstr("jumps the return map with the same events"));
+  EXPECT_THAT(fd.message, ::testing::HasSubstr("a reset or flow discontinuous in the state there"));
+}
+
 TEST(VanDerPolLimitCycleTest, VariationalAndCentralDifferencesAgreeOnMapAndMonodromy) {
   VanDerPol vdp(1.0);
   auto context = vdp.CreateDefaultContext();

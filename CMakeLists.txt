@@ -51,12 +51,14 @@ if(POINCARE_BUILD_TESTS)
 endif()
 
 # Layers, each one library; dependencies point down:
-#   framework <- systems <- models <- diagrams;  analysis on top;  testing for users' tests.
+#   framework <- systems <- models <- diagrams;  systems <- analysis (any diagram);
+#   analysis, diagrams <- studies (the analysis of the seeds' diagrams);  testing for users' tests.
 add_subdirectory(framework)
 add_subdirectory(systems)
 add_subdirectory(models)
 add_subdirectory(diagrams)
 add_subdirectory(analysis)
+add_subdirectory(studies)
 add_subdirectory(testing)
 if(POINCARE_BUILD_EXAMPLES)
   add_subdirectory(examples)

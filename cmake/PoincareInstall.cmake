@@ -7,7 +7,7 @@ include(CMakePackageConfigHelpers)
 
 set(_poincare_targets)
 foreach(target poincare_framework poincare_systems poincare_multibody poincare_models
-               poincare_diagrams poincare_analysis poincare_testing)
+               poincare_diagrams poincare_analysis poincare_studies poincare_testing)
   if(TARGET ${target})
     list(APPEND _poincare_targets ${target})
   endif()
@@ -17,7 +17,7 @@ install(TARGETS ${_poincare_targets} EXPORT poincareTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
-foreach(layer framework systems models diagrams analysis testing)
+foreach(layer framework systems models diagrams analysis studies testing)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/poincare/${layer}
     FILES_MATCHING PATTERN "*.h")

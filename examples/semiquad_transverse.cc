@@ -1,5 +1,5 @@
 // The SemiQuad's Appendix B gait stabilized by transverse feedback (docs/transverse_linearization.md,
-// section 5): the hybrid orbit of analysis/semiquad_transverse.h, its transverse
+// section 5): the hybrid orbit of studies/semiquad_transverse.h, its transverse
 // linearization checked against the nonlinear closed loop, the periodic Riccati solution,
 // and the closed loops with the transverse LQR and with PD on y alone: step-to-step
 // multipliers from the limit-cycle finder and the response to pushes in phase 4.
@@ -18,7 +18,7 @@
 
 #include "hybrid_example_flags.h"
 #include "poincare/analysis/limit_cycle_finder.h"
-#include "poincare/analysis/semiquad_transverse.h"
+#include "poincare/studies/semiquad_transverse.h"
 #include "poincare/framework/json_writer.h"
 #include "poincare/framework/output_file.h"
 #include "poincare/framework/simulator.h"

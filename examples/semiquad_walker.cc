@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "hybrid_example_flags.h"
-#include "poincare/analysis/gait_check.h"
+#include "poincare/studies/gait_check.h"
 #include "poincare/analysis/limit_cycle_finder.h"
-#include "poincare/analysis/semiquad_walk.h"
+#include "poincare/studies/semiquad_walk.h"
 #include "poincare/framework/json_writer.h"
 
 namespace poincare::examples {

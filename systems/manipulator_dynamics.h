@@ -2,7 +2,7 @@
 /// @file
 /// ManipulatorDynamics: the equations of motion of a mechanical system, given as functions,
 /// so that controllers (VirtualConstraintController) and analysis (ReducedDynamics) work
-/// with any plant that can evaluate them: a MultibodyModel (analysis/multibody_manipulator.h),
+/// with any plant that can evaluate them: a MultibodyModel (systems/multibody_manipulator.h),
 /// a SimbodyPlant, or a model written by hand.
 ///
 /// Convention (the manipulator form of the second seed's eq. (2.3)):

@@ -3,7 +3,7 @@
 add_library(poincare_cli STATIC cli.cc builtin_diagrams.cc)
 target_compile_options(poincare_cli PRIVATE ${POINCARE_WARNING_FLAGS})
 target_include_directories(poincare_cli PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(poincare_cli PUBLIC poincare_diagrams poincare_analysis)
+target_link_libraries(poincare_cli PUBLIC poincare_studies)
 
 add_executable(poincare main.cc)
 target_compile_options(poincare PRIVATE ${POINCARE_WARNING_FLAGS})

@@ -12,10 +12,10 @@
 
 #include "../gnuplot_runner.h"
 #include "cli.h"
-#include "poincare/analysis/coupled_hoppers_section.h"
+#include "poincare/studies/coupled_hoppers_section.h"
 #include "poincare/analysis/parameter_sweep.h"
-#include "poincare/analysis/semiquad_transverse.h"
-#include "poincare/analysis/semiquad_walk.h"
+#include "poincare/studies/semiquad_transverse.h"
+#include "poincare/studies/semiquad_walk.h"
 #include "poincare/analysis/system_paths.h"
 #include "poincare/diagrams/coupled_hoppers.h"
 #include "poincare/diagrams/two_ball_juggler.h"
@@ -589,7 +589,7 @@ void RegisterVanDerPol(DiagramRegistry* registry) {
 // ------------------------------------------------------------------------------------------
 // The laws `--set controller=NAME` offers on the walker, by SemiQuadControllerName(); a new
 // law joins here. The choice after them, "transverse", is the periodic transverse LQR on the
-// orbit of analysis/semiquad_transverse.h (SemiQuadTransverseModel below).
+// orbit of studies/semiquad_transverse.h (SemiQuadTransverseModel below).
 constexpr VirtualConstraintControlLaw kSemiQuadCliLaws[] = {
     VirtualConstraintControlLaw::kPidOnTimeReference,  // "pid", the default
     VirtualConstraintControlLaw::kComputedTorque,      // "computed-torque"

@@ -20,7 +20,7 @@
 #include <thread>
 
 #include "../gnuplot_runner.h"
-#include "poincare/analysis/gait_check.h"
+#include "poincare/studies/gait_check.h"
 #include "poincare/analysis/parameter_sweep.h"
 #include "poincare/analysis/system_paths.h"
 #include "poincare/framework/error.h"

@@ -24,7 +24,8 @@ if(TARGET poincare_testing AND TARGET GTest::gtest_main)
   include(GoogleTest)
   add_executable(example_tutorial_test kicked_oscillator_test.cc)
   target_compile_options(example_tutorial_test PRIVATE ${POINCARE_WARNING_FLAGS})
-  target_link_libraries(example_tutorial_test PRIVATE poincare_testing GTest::gtest_main)
+  target_link_libraries(example_tutorial_test PRIVATE poincare_testing poincare_analysis
+                        GTest::gtest_main)
   gtest_discover_tests(example_tutorial_test DISCOVERY_MODE PRE_TEST TEST_PREFIX "tutorial."
                        PROPERTIES LABELS examples)
 endif()

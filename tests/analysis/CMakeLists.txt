@@ -1,1 +1,1 @@
-poincare_add_tests(DEPS poincare_analysis poincare_diagrams poincare_testing)
+poincare_add_tests(DEPS poincare_studies poincare_testing)

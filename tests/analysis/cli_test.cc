@@ -189,7 +189,7 @@ TEST(CliTest, SemiQuadWalkUnderComputedTorqueWithMotorsLandsOnTheNominal) {
   EXPECT_THAT(r.out, HasSubstr("controller = computed-torque, motors = on, steps = 2"));
   EXPECT_THAT(r.out, HasSubstr("walked 2 steps"));
   // The nominal step: 0.140357 m - 0.121734 m (docs/semiquad_model.md), 3.0798 s with the
-  // 0.5 s double support (tests/analysis/semiquad_walk_test.cc).
+  // 0.5 s double support (tests/studies/semiquad_walk_test.cc).
   EXPECT_THAT(r.out, HasSubstr("step length       0.0186"));
   EXPECT_THAT(r.out, HasSubstr("step time 3.079"));
 }

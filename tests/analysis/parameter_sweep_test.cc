@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "poincare/analysis/basin_sampler.h"
-#include "poincare/analysis/coupled_hoppers_section.h"
+#include "poincare/studies/coupled_hoppers_section.h"
 #include "poincare/diagrams/coupled_hoppers.h"
 #include "poincare/diagrams/two_ball_juggler.h"
 #include "poincare/models/hopper_return_map_system.h"

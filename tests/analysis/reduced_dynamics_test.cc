@@ -13,7 +13,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "poincare/analysis/multibody_manipulator.h"
+#include "poincare/systems/multibody_manipulator.h"
 #include "common/acrobot.h"
 #include "poincare/testing/matchers.h"
 

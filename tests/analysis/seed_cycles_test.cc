@@ -7,7 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "poincare/analysis/coupled_hoppers_section.h"
+#include "poincare/studies/coupled_hoppers_section.h"
 #include "poincare/analysis/limit_cycle_finder.h"
 #include "poincare/diagrams/coupled_hoppers.h"
 #include "poincare/diagrams/two_ball_juggler.h"

@@ -2,7 +2,7 @@
 # pass or fail, so they are not CTest tests. Run them from the build tree, e.g.
 #   build/tests/benchmarks/framework_overhead_benchmark
 file(GLOB _benchmarks CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cc")
-set(_libs poincare_framework poincare_systems poincare_models poincare_diagrams poincare_analysis)
+set(_libs poincare_framework poincare_systems poincare_models poincare_diagrams poincare_analysis poincare_studies)
 if(TARGET poincare_multibody)
   list(APPEND _libs poincare_multibody)
 endif()

@@ -6,7 +6,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "poincare/analysis/coupled_hoppers_section.h"
+#include "poincare/studies/coupled_hoppers_section.h"
 #include "poincare/analysis/limit_cycle_finder.h"
 #include "poincare/analysis/parameter_sweep.h"
 #include "poincare/diagrams/coupled_hoppers.h"

@@ -18,5 +18,5 @@ target_link_libraries(kicked_ball_cycle PRIVATE kicked_ball poincare::poincare_a
 enable_testing()
 add_executable(kicked_ball_test kicked_ball_test.cc)
 target_link_libraries(kicked_ball_test PRIVATE kicked_ball poincare::poincare_testing
-                      GTest::gtest_main)
+                      poincare::poincare_analysis GTest::gtest_main)
 add_test(NAME kicked_ball_test COMMAND kicked_ball_test)

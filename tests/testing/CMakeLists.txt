@@ -1,1 +1,1 @@
-poincare_add_tests(DEPS poincare_testing poincare_systems)
+poincare_add_tests(DEPS poincare_testing poincare_analysis)

@@ -23,7 +23,7 @@
 
 #include <Eigen/Dense>
 
-#include "poincare/analysis/coupled_hoppers_section.h"
+#include "poincare/studies/coupled_hoppers_section.h"
 #include "hand_event_loop.h"
 #include "poincare/analysis/limit_cycle_finder.h"
 #include "poincare/diagrams/coupled_hoppers.h"

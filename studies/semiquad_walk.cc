@@ -1,4 +1,4 @@
-#include "poincare/analysis/semiquad_walk.h"
+#include "poincare/studies/semiquad_walk.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <utility>
 
-#include "poincare/analysis/gait_check.h"
+#include "poincare/studies/gait_check.h"
 #include "poincare/analysis/reduced_dynamics.h"
 #include "poincare/framework/error.h"
 #include "poincare/framework/output_file.h"

@@ -1,4 +1,4 @@
-#include "poincare/analysis/coupled_hoppers_section.h"
+#include "poincare/studies/coupled_hoppers_section.h"
 
 namespace poincare {
 

@@ -1,9 +1,9 @@
-// The SemiQuad's Appendix B gait as a hybrid orbit (analysis/semiquad_transverse.h): the
+// The SemiQuad's Appendix B gait as a hybrid orbit (studies/semiquad_transverse.h): the
 // orbit closes, its transverse linearization predicts the nonlinear closed loop to first
 // order over a whole period with its four jumps, and the periodic Riccati solution and the
 // closed loops behave as docs/transverse_linearization.md reports.
 
-#include "poincare/analysis/semiquad_transverse.h"
+#include "poincare/studies/semiquad_transverse.h"
 
 #include <iostream>
 #include <memory>

@@ -1,4 +1,4 @@
-#include "poincare/analysis/gait_check.h"
+#include "poincare/studies/gait_check.h"
 
 #include <cmath>
 #include <cstdio>
@@ -7,7 +7,7 @@
 
 #include <Eigen/Dense>
 
-#include "poincare/analysis/multibody_manipulator.h"
+#include "poincare/systems/multibody_manipulator.h"
 #include "poincare/diagrams/semiquad_walker.h"
 #include "poincare/framework/error.h"
 

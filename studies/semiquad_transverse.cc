@@ -1,4 +1,4 @@
-#include "poincare/analysis/semiquad_transverse.h"
+#include "poincare/studies/semiquad_transverse.h"
 
 #include <cmath>
 #include <numbers>
@@ -6,7 +6,7 @@
 
 #include <Eigen/Dense>
 
-#include "poincare/analysis/multibody_manipulator.h"
+#include "poincare/systems/multibody_manipulator.h"
 #include "poincare/analysis/reduced_dynamics.h"
 #include "poincare/framework/diagram_builder.h"
 #include "poincare/framework/error.h"

@@ -1,10 +1,10 @@
-// SimulateSemiQuadWalk() (analysis/semiquad_walk.h): the SemiQuad walking the Appendix B gait
+// SimulateSemiQuadWalk() (studies/semiquad_walk.h): the SemiQuad walking the Appendix B gait
 // for 20 steps under the thesis's PID (Appendix A.3, on the joints against references in
 // time, with and without the DC motors of Table 3.4) and under computed torque; what makes
 // it fall; and the step-to-step cycle. Numbers measured with these options are quoted in
 // docs/semiquad_gait.md ("Walking 20 steps").
 
-#include "poincare/analysis/semiquad_walk.h"
+#include "poincare/studies/semiquad_walk.h"
 
 #include <cmath>
 

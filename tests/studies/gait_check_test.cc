@@ -1,10 +1,10 @@
-// CheckSemiQuadGait() (analysis/gait_check.h): the reduced dynamics of Breivik's Appendix B
+// CheckSemiQuadGait() (studies/gait_check.h): the reduced dynamics of Breivik's Appendix B
 // gait reproduce the thesis's phase boundaries under one reading of Table 3.1 and of the
 // phase-1 start, and not under the others; the integral of motion stays zero; the normal
 // force stays positive; the JSON report has the fields the command-line tool prints.
 // docs/semiquad_gait.md lists every reading with its numbers.
 
-#include "poincare/analysis/gait_check.h"
+#include "poincare/studies/gait_check.h"
 
 #include <cmath>
 #include <numbers>
@@ -14,7 +14,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "poincare/analysis/multibody_manipulator.h"
+#include "poincare/systems/multibody_manipulator.h"
 
 namespace poincare {
 namespace {

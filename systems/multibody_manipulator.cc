@@ -1,4 +1,4 @@
-#include "poincare/analysis/multibody_manipulator.h"
+#include "poincare/systems/multibody_manipulator.h"
 
 #include <memory>
 #include <mutex>

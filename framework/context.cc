@@ -211,6 +211,17 @@ bool Context::HasInputValue(int index) const {
   return false;
 }
 
+void Context::CheckOutputKind(int index, bool vector) const {
+  const OutputPort& port = system_->get_output_port(index);  // throws if out of range
+  if ((port.get_data_type() == PortDataType::kVector) == vector) return;
+  internal::ThrowLogicError(internal::StrCat(
+      "Context::", vector ? "EvalVectorOutput" : "EvalAbstractOutput", "(): ",
+      port.GetDescription(), " (index ", index, ") holds ",
+      vector ? "abstract values; use EvalAbstractOutput() or OutputPort::Eval<T>()"
+             : "vectors; use EvalVectorOutput() or OutputPort::Eval()",
+      "."));
+}
+
 void Context::ThrowUnconnectedInput(int index) const {
   const InputPort& port = system_->get_input_port(index);
   internal::ThrowLogicError(internal::StrCat(

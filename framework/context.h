@@ -63,8 +63,9 @@ struct ContextRoot {
   std::uint64_t clock = 1;
   std::uint64_t epoch[kNumEpochs] = {1, 1, 1};
   // Counts leaf-level changes (a leaf's own state, discrete and abstract state, parameters,
-  // fixed inputs, SetFrom()), so that a caller can tell whether a callback changed any.
-  std::uint64_t leaf_changes = 0;
+  // SetFrom()) of leaves whose changes can reach the time derivatives (those with
+  // continuous states or outputs), so that a caller can tell whether a callback changed any.
+  std::uint64_t reaching_changes = 0;
   bool caching = true;
   bool use_plan = true;  // Diagram::CalcTimeDerivatives() runs `plan` on this root
   // Made on first use; dropped when inputs are re-resolved (it holds their slots).
@@ -256,6 +257,9 @@ class Context {
     root_->Bump(internal::kEpochContinuous);
   }
   [[noreturn]] void ThrowUnconnectedInput(int index) const;
+  // Throws unless output `index` exists and holds vectors (`vector`) or abstract values
+  // (EvalVectorOutput(), EvalAbstractOutput()).
+  void CheckOutputKind(int index, bool vector) const;
   const Eigen::VectorXd& EvalVectorInputSlow(int index) const;
 
   const System* system_;

@@ -67,13 +67,13 @@ void DiagramContext::ResolveSubsystemInput(int subsystem, int port, bool honor_f
 }
 
 const Eigen::VectorXd& DiagramContext::EvalVectorOutput(int index) const {
-  diagram_->get_output_port(index);  // throws if `index` is out of range
+  CheckOutputKind(index, /*vector=*/true);
   const Diagram::PortLocator& source = diagram_->get_exported_output_source(index);
   return subcontexts_[source.subsystem]->EvalVectorOutput(source.port);
 }
 
 const AbstractValue& DiagramContext::EvalAbstractOutput(int index) const {
-  diagram_->get_output_port(index);  // throws if `index` is out of range
+  CheckOutputKind(index, /*vector=*/false);
   const Diagram::PortLocator& source = diagram_->get_exported_output_source(index);
   return subcontexts_[source.subsystem]->EvalAbstractOutput(source.port);
 }

@@ -29,15 +29,15 @@ class DiagramContext final : public Context {
   const Eigen::VectorXd& EvalVectorOutput(int index) const final;
   const AbstractValue& EvalAbstractOutput(int index) const final;
 
-  // Used by subcontexts.
+ private:
+  friend class Context;      // a subcontext's inputs are resolved and evaluated through here
+  friend class LeafContext;  // and its outputs' invalidations reported
   const Eigen::VectorXd& EvalSubsystemVectorInput(int subsystem, int port) const;
   const AbstractValue& EvalSubsystemAbstractInput(int subsystem, int port) const;
   bool SubsystemInputHasValue(int subsystem, int port) const;
   void OnSubsystemOutputInvalidated(int subsystem, int port) const;
   void ResolveSubsystemInput(int subsystem, int port, bool honor_fixed,
                              internal::InputSlot* slot) const;
-
- private:
   void InvalidateInput(int index) const final;
   void DoSetFrom(const Context& other) final;
   void SetContinuousStateThroughLeaves(const Eigen::Ref<const Eigen::VectorXd>& x) final;

@@ -386,10 +386,11 @@ class DormandPrince853 final : public AdaptiveIntegrator {
     dense_ready_ = true;
   }
 
-  void DoRestartDerivative() final {
-    // The dense output of the last step is made now, from the f it was taken with.
-    if (!dense_ready_ && t_ > t_prev_) PrepareDenseOutput();
-    have_f_ = false;
+  void DoRestartDerivative() final { have_f_ = false; }
+  bool DoCompleteDenseOutput() final {
+    if (dense_ready_ || !(t_ > t_prev_)) return false;
+    PrepareDenseOutput();
+    return true;
   }
   void DoReset() final {
     have_f_ = false;

@@ -115,8 +115,13 @@ class Integrator {
   /// Says that f changed at the current point without a jump of the state (a discrete or
   /// abstract state that f reads was updated between steps): the next step evaluates
   /// f(time(), state()) again instead of reusing the last step's final stage, and keeps its
-  /// step size. The last step's dense output stays that of the f it was taken with.
+  /// step size. Call CompleteDenseOutput() before f changes if the last step is still to be
+  /// interpolated.
   void RestartDerivative() { DoRestartDerivative(); }
+  /// Computes now what the last step's dense output still needs (DOP853's 3 extra stages,
+  /// evaluated on demand otherwise), so that it is of the f the step was taken with;
+  /// returns whether f was evaluated (a caller whose f reads a context must put it back).
+  bool CompleteDenseOutput() { return DoCompleteDenseOutput(); }
 
   double time() const { return t_; }
   const Eigen::VectorXd& state() const { return x_; }
@@ -177,6 +182,7 @@ class Integrator {
   void CheckStiffness(double h, double df_squared, double dx_squared, double boundary);
   virtual void DoReset() = 0;
   virtual void DoRestartDerivative() = 0;
+  virtual bool DoCompleteDenseOutput() { return false; }
   // The dense output at s = (t - t_prev_) / h of the last step, of size h = t_ - t_prev_ > 0.
   virtual void DoInterpolate(double s, double h, Eigen::VectorXd* x) const = 0;
   virtual StepOutcome DoStep(double t_limit_sec) = 0;

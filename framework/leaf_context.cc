@@ -19,6 +19,7 @@ LeafContext::LeafContext(const LeafSystem* system)
       params_(system->default_numeric_parameters()),
       cache_(system->num_cache_entries()) {
   num_xc_ = system->num_continuous_states();
+  reaches_derivatives_ = num_xc_ > 0 || system->num_output_ports() > 0;
   for (const auto& value : system->default_abstract_state()) xa_.push_back(value->Clone());
   for (int c = 0; c < system->num_cache_entries(); ++c) {
     const CacheEntryDeclaration& entry = system->get_cache_entry(c);
@@ -53,7 +54,7 @@ void LeafContext::AttachToRoot(internal::ContextRoot* root, int xc_offset) {
 LeafContext::StateView& LeafContext::GetMutableContinuousState() {
   if (is_root()) {
     root_data().Bump(internal::kEpochContinuous);
-    ++root_data().leaf_changes;
+    ++root_data().reaching_changes;
   } else {
     InvalidateSource(Source::kContinuousState);
   }
@@ -67,7 +68,7 @@ void LeafContext::SetContinuousState(const Eigen::Ref<const Eigen::VectorXd>& x)
   xc_ = x;
   if (is_root()) {
     root_data().Bump(internal::kEpochContinuous);
-    ++root_data().leaf_changes;
+    ++root_data().reaching_changes;
   } else {
     InvalidateSource(Source::kContinuousState);
   }
@@ -141,7 +142,7 @@ void LeafContext::DoSetFrom(const Context& other) {
 }
 
 void LeafContext::InvalidateAllCacheEntries() const {
-  ++root_data().leaf_changes;
+  if (reaches_derivatives_) ++root_data().reaching_changes;
   for (int c = 0; c < static_cast<int>(cache_.size()); ++c) InvalidateEntry(c);
   // Entries that were already invalid did not notify downstream; do it for the outputs.
   if (parent_context() != nullptr)
@@ -152,10 +153,17 @@ void LeafContext::InvalidateAllCacheEntries() const {
 // The callers test `valid` before the call: most entries a walk reaches are invalid
 // already (the walk stops there), and the test is cheaper than the call.
 void LeafContext::InvalidateSource(Source source) const {
-  ++root_data().leaf_changes;
+  if (reaches_derivatives_) ++root_data().reaching_changes;
   const int bit = std::countr_zero(static_cast<std::uint32_t>(source));
   for (int c : dependents_->of_source[bit])
     if (cache_[c].valid) InvalidateEntry(c);
+  // The evaluation plan never computes a state output's slot (the kernels that read it read
+  // the state in place), so the walk may have stopped there, before entries downstream that
+  // the plan computed: tell the readers of every state output.
+  if (source == Source::kContinuousState && parent_context() != nullptr)
+    for (int j = 0; j < leaf_system_->num_output_ports(); ++j)
+      if (leaf_system_->get_cache_entry(leaf_system_->output_cache_index(j)).state_start >= 0)
+        parent_context()->OnSubsystemOutputInvalidated(index_in_parent(), j);
 }
 
 void LeafContext::InvalidateInput(int index) const {

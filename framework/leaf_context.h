@@ -74,11 +74,11 @@ class LeafContext final : public Context {
   void SetNumericParameter(int index, const Eigen::Ref<const Eigen::VectorXd>& value);
 
   const Eigen::VectorXd& EvalVectorOutput(int index) const final {
-    leaf_system_->get_output_port(index);  // throws if `index` is out of range
+    CheckOutputKind(index, /*vector=*/true);
     return EvalVectorEntry(leaf_system_->output_cache_index(index));
   }
   const AbstractValue& EvalAbstractOutput(int index) const final {
-    leaf_system_->get_output_port(index);  // throws if `index` is out of range
+    CheckOutputKind(index, /*vector=*/false);
     return EvalAbstractEntry(leaf_system_->output_cache_index(index));
   }
   const Eigen::VectorXd& EvalCacheVector(int cache_index) const;
@@ -93,11 +93,11 @@ class LeafContext final : public Context {
     return cache_[cache_index].computations;
   }
 
-  /// Scratch entry `index` (see LeafSystem::DeclareScratchEntry()): a per-context
-  /// workspace, writable from a const context, never validated or copied.
-  AbstractValue& GetMutableScratchValue(int index) const { return *scratch_[index]; }
-
  private:
+  friend class LeafSystem;  // LeafSystem::GetMutableScratch() reads the scratch entries
+  // Scratch entry `index` (see LeafSystem::DeclareScratchEntry()): a per-context workspace,
+  // writable from a const context, never validated or copied.
+  AbstractValue& GetMutableScratchValue(int index) const { return *scratch_[index]; }
   friend void internal::ComputeCacheSlot(const LeafContext& owner, int cache_index);
   const Eigen::VectorXd& EvalVectorEntry(int c) const {
     const internal::CacheSlot& slot = cache_[c];
@@ -131,6 +131,7 @@ class LeafContext final : public Context {
   friend class internal::DerivativePlan;
   const LeafSystem* leaf_system_;
   const LeafSystem::Dependents* dependents_;
+  bool reaches_derivatives_ = false;  // it has continuous states or outputs
   StateView xc_{nullptr, 0};
   std::vector<Eigen::VectorXd> xd_;
   std::vector<std::unique_ptr<AbstractValue>> xa_;

@@ -55,15 +55,29 @@ InputPort& LeafSystem::DeclareVectorInputPort(std::string name, int size,
                       nullptr);
 }
 
+// The Declare*() functions have checked that the system is not finalized and validated
+// their arguments before anything is added, so a failed declaration leaves nothing behind.
 int LeafSystem::AddCacheEntry(std::unique_ptr<CacheEntryDeclaration> entry) {
-  CheckNotFinalized("Declare...()");
   cache_entries_.push_back(std::move(entry));
   return num_cache_entries() - 1;
+}
+
+int LeafSystem::GetCacheEntryIndex(std::string_view name) const {
+  std::string names;
+  for (int c = 0; c < num_cache_entries(); ++c) {
+    if (cache_entries_[c]->name == name) return c;
+    names += (names.empty() ? "'" : ", '") + cache_entries_[c]->name + "'";
+  }
+  internal::ThrowLogicError(internal::StrCat(
+      "LeafSystem::GetCacheEntryIndex(): system '", GetPathName(),
+      "' has no cache entry named '", name, "'; its entries are ",
+      names.empty() ? std::string("(none)") : names, "."));
 }
 
 OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size, VectorCalc calc,
                                                 Prerequisites prerequisites,
                                                 std::vector<std::string> element_names) {
+  CheckNotFinalized("DeclareVectorOutputPort()");
   POINCARE_THROW_UNLESS(static_cast<bool>(calc), "LeafSystem::DeclareVectorOutputPort(): ",
                         "output port '", name, "' of system '", GetPathName(),
                         "' has no calc function.");
@@ -74,6 +88,7 @@ OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size, Vect
 OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size, VectorKernel kernel,
                                                 Prerequisites prerequisites,
                                                 std::vector<std::string> element_names) {
+  CheckNotFinalized("DeclareVectorOutputPort()");
   POINCARE_THROW_UNLESS(kernel != nullptr, "LeafSystem::DeclareVectorOutputPort(): ",
                         "output port '", name, "' of system '", GetPathName(),
                         "' has no kernel.");
@@ -83,7 +98,11 @@ OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size, Vect
 
 OutputPort& LeafSystem::DeclareStateOutputPort(std::string name, int start, int size,
                                                std::vector<std::string> element_names) {
+  CheckNotFinalized("DeclareStateOutputPort()");
   const int n = num_continuous_states();
+  POINCARE_THROW_UNLESS(n > 0, "LeafSystem::DeclareStateOutputPort(): output port '", name,
+                        "' of system '", GetPathName(), "': the system has no continuous "
+                        "state yet; declare the continuous state first.");
   if (size < 0) size = n - start;
   POINCARE_THROW_UNLESS(start >= 0 && size >= 0 && start + size <= n,
                         "LeafSystem::DeclareStateOutputPort(): output port '", name,
@@ -127,6 +146,10 @@ void LeafSystem::DeclareDerivativeKernel(VectorKernel kernel) {
 OutputPort& LeafSystem::DeclareAbstractOutputPortErased(
     std::string name, std::unique_ptr<AbstractValue> model,
     std::function<void(const LeafContext&, AbstractValue*)> calc, Prerequisites prereqs) {
+  CheckNotFinalized("DeclareAbstractOutputPort()");
+  POINCARE_THROW_UNLESS(static_cast<bool>(calc), "LeafSystem::DeclareAbstractOutputPort(): ",
+                        "output port '", name, "' of system '", GetPathName(),
+                        "' has no calc function.");
   OutputPort& port = AddOutputPort(name, PortDataType::kAbstract, 0, {}, model->Clone());
   auto entry = std::make_unique<CacheEntryDeclaration>();
   entry->name = "output " + name;
@@ -141,6 +164,12 @@ OutputPort& LeafSystem::DeclareAbstractOutputPortErased(
 
 int LeafSystem::DeclareVectorCacheEntry(std::string name, int size, VectorCalc calc,
                                         Prerequisites prerequisites) {
+  CheckNotFinalized("DeclareVectorCacheEntry()");
+  POINCARE_THROW_UNLESS(static_cast<bool>(calc), "LeafSystem::DeclareVectorCacheEntry(): ",
+                        "cache entry '", name, "' of system '", GetPathName(),
+                        "' has no calc function.");
+  POINCARE_THROW_UNLESS(size >= 0, "LeafSystem::DeclareVectorCacheEntry(): cache entry '", name,
+                        "' of system '", GetPathName(), "' has negative size ", size, ".");
   auto entry = std::make_unique<CacheEntryDeclaration>();
   entry->name = std::move(name);
   entry->prerequisites = std::move(prerequisites);
@@ -153,6 +182,9 @@ int LeafSystem::DeclareVectorCacheEntry(std::string name, int size, VectorCalc c
 int LeafSystem::DeclareAbstractCacheEntryErased(
     std::string name, std::unique_ptr<AbstractValue> model,
     std::function<void(const LeafContext&, AbstractValue*)> calc, Prerequisites prerequisites) {
+  CheckNotFinalized("DeclareCacheEntry()");
+  POINCARE_THROW_UNLESS(static_cast<bool>(calc), "LeafSystem::DeclareCacheEntry(): cache entry '",
+                        name, "' of system '", GetPathName(), "' has no calc function.");
   auto entry = std::make_unique<CacheEntryDeclaration>();
   entry->name = std::move(name);
   entry->prerequisites = std::move(prerequisites);
@@ -184,13 +216,13 @@ void LeafSystem::DeclareContinuousState(const Eigen::VectorXd& default_value,
                         "LeafSystem::DeclareContinuousState(): system '", GetPathName(), "' has ",
                         default_value.size(), " states but ", names.size(), " names.");
   for (const auto& entry : cache_entries_) {
-    POINCARE_THROW_UNLESS(entry->state_start < 0 ||
-                              entry->state_start + entry->size <= default_value.size(),
+    POINCARE_THROW_UNLESS(entry->state_start < 0 || default_value.size() == default_xc_.size(),
                           "LeafSystem::DeclareContinuousState(): system '", GetPathName(),
-                          "': the state output '", entry->name.substr(7), "' is elements [",
+                          "': the state output '", entry->name.substr(7), "' (elements [",
                           entry->state_start, ", ", entry->state_start + entry->size,
-                          "), outside the new continuous state of ", default_value.size(),
-                          " elements.");
+                          ")) was declared on a continuous state of ", default_xc_.size(),
+                          " elements, and this one has ", default_value.size(),
+                          "; declare the continuous state before its state outputs.");
   }
   default_xc_ = default_value;
   xc_names_ = names.empty() ? std::vector<std::string>(default_value.size()) : std::move(names);
@@ -236,6 +268,7 @@ const Guard& LeafSystem::DeclareGuard(std::string name, CrossingDirection direct
 const Guard& LeafSystem::DeclareInputGuard(std::string name, CrossingDirection direction,
                                            int input_port, Guard::Reset reset,
                                            GuardOptions options) {
+  CheckNotFinalized("DeclareInputGuard()");
   POINCARE_THROW_UNLESS(input_port >= 0 && input_port < num_input_ports() &&
                             get_input_port(input_port).get_data_type() == PortDataType::kVector &&
                             get_input_port(input_port).size() == 1,
@@ -254,6 +287,7 @@ const Guard& LeafSystem::DeclareInputGuard(std::string name, CrossingDirection d
 OutputPort& LeafSystem::DeclareGuardOutputPort(std::string name, const Guard& guard,
                                                Prerequisites prerequisites,
                                                std::vector<std::string> element_names) {
+  CheckNotFinalized("DeclareGuardOutputPort()");
   POINCARE_THROW_UNLESS(&guard.get_system() == this, "LeafSystem::DeclareGuardOutputPort(): "
                         "output port '", name, "' of system '", GetPathName(), "' would carry ",
                         guard.GetDescription(), ", which belongs to another system.");
@@ -286,6 +320,8 @@ void LeafSystem::DeclarePeriodicDiscreteUpdate(double period_sec, double offset_
 
 void LeafSystem::DeclarePerStepUpdate(std::function<void(LeafContext*)> update) {
   CheckNotFinalized("DeclarePerStepUpdate()");
+  POINCARE_THROW_UNLESS(static_cast<bool>(update), "LeafSystem::DeclarePerStepUpdate(): system '",
+                        GetPathName(), "': the update function is empty.");
   per_step_updates_.push_back(std::move(update));
 }
 
@@ -379,7 +415,7 @@ void LeafSystem::ComputeDependents() const {
   dependents_.of_cache.assign(n, {});
   for (int c = 0; c < n; ++c) {
     const Prerequisites& p = cache_entries_[c]->prerequisites;
-    for (int bit = 0; bit < 5; ++bit)
+    for (int bit = 0; bit < kNumOwnSources; ++bit)
       if (p.depends_on(static_cast<Source>(1u << bit))) dependents_.of_source[bit].push_back(c);
     for (int i = 0; i < num_input_ports(); ++i)
       if (p.depends_on_input(i)) dependents_.of_input[i].push_back(c);

@@ -123,18 +123,13 @@ class LeafSystem : public System {
   /// DoCalcTimeDerivatives() does.
   VectorKernel derivative_kernel() const { return derivative_kernel_; }
 
-  // Used by LeafContext.
-  int num_cache_entries() const { return static_cast<int>(cache_entries_.size()); }
-  const CacheEntryDeclaration& get_cache_entry(int index) const { return *cache_entries_[index]; }
-  int output_cache_index(int output_port) const { return output_cache_index_[output_port]; }
-  struct Dependents {
-    std::vector<int> of_source[6];          // by bit of Source
-    std::vector<std::vector<int>> of_input;  // by input port
-    std::vector<std::vector<int>> of_cache;  // by cache entry
-  };
-  const Dependents& GetDependents() const;
-  int num_scratch_entries() const { return static_cast<int>(scratch_models_.size()); }
-  const AbstractValue& get_scratch_model_value(int index) const { return *scratch_models_[index]; }
+  /// The index of the cache entry named `name` (DeclareVectorCacheEntry(),
+  /// DeclareCacheEntry(); an output's entry is named "output <port name>"), for
+  /// LeafContext::cache_entry_computation_count().
+  /// @throws std::exception if there is none; the message lists the entries.
+  int GetCacheEntryIndex(std::string_view name) const;
+
+  /// The defaults that new contexts start from.
   const Eigen::VectorXd& default_continuous_state() const { return default_xc_; }
   const std::vector<Eigen::VectorXd>& default_discrete_state() const { return default_xd_; }
   const std::vector<std::unique_ptr<AbstractValue>>& default_abstract_state() const {
@@ -147,10 +142,15 @@ class LeafSystem : public System {
  protected:
   LeafSystem();
 
+  /// The cache index of output `output_port`'s value, for a CacheIndex<T> of an abstract
+  /// output that the system also reads as a cache entry.
+  int output_cache_index(int output_port) const { return output_cache_index_.at(output_port); }
+
   InputPort& DeclareVectorInputPort(std::string name, int size,
                                     std::vector<std::string> element_names = {});
   template <typename T>
   InputPort& DeclareAbstractInputPort(std::string name, T model_value) {
+    CheckNotFinalized("DeclareAbstractInputPort()");
     return AddInputPort(std::move(name), PortDataType::kAbstract, 0, {},
                         AbstractValue::Make<T>(std::move(model_value)));
   }
@@ -170,8 +170,10 @@ class LeafSystem : public System {
   /// size) (all of them by default), as an integrator's or a plant's state output is. Its
   /// value is that of an output computed by a copy, and a diagram's evaluation plan gives
   /// the kernels that read it the state's elements themselves: no computation, no cache
-  /// entry to check. Declare the continuous state first.
-  /// @throws std::exception if the range is not within the continuous state.
+  /// entry to check. Declare the continuous state first (a state re-declared with another
+  /// size afterwards is refused).
+  /// @throws std::exception if there is no continuous state yet, or the range is not within
+  ///         it.
   OutputPort& DeclareStateOutputPort(std::string name, int start = 0, int size = -1,
                                      std::vector<std::string> element_names = {});
   template <typename T>
@@ -229,6 +231,7 @@ class LeafSystem : public System {
   /// Declares an abstract state (a mode, a time stamp, a log); returns its index.
   template <typename T>
   int DeclareAbstractState(T default_value) {
+    CheckNotFinalized("DeclareAbstractState()");
     default_xa_.push_back(AbstractValue::Make<T>(std::move(default_value)));
     return num_abstract_states() - 1;
   }
@@ -258,7 +261,11 @@ class LeafSystem : public System {
   void DeclarePeriodicDiscreteUpdate(double period_sec, double offset_sec,
                                      decltype(PeriodicDiscreteUpdate::update) update);
   /// Declares an update run after every accepted integration step and after each event
-  /// (used by logging sinks); it may change the leaf's abstract and discrete state.
+  /// (used by logging sinks); it may change the leaf's abstract and discrete state. When an
+  /// update changes the state of a leaf that has continuous states or outputs, what the
+  /// derivatives read may have changed: the integrator's next step evaluates them again
+  /// instead of reusing its last stage (one derivative evaluation more for that step, and
+  /// Radau5 forms a new Jacobian). A logging sink (no states, no outputs) costs nothing.
   void DeclarePerStepUpdate(std::function<void(LeafContext*)> update);
 
   /// Changes a default value (before any context is made from it).
@@ -297,7 +304,19 @@ class LeafSystem : public System {
 
  private:
   friend class Diagram;  // calls DoCalcTimeDerivatives() on its leaves without re-validation
-  friend class internal::DerivativePlan;  // likewise
+  friend class internal::DerivativePlan;  // likewise, and reads the cache declarations
+  friend class LeafContext;  // makes its cache and scratch entries from the declarations
+  int num_cache_entries() const { return static_cast<int>(cache_entries_.size()); }
+  const CacheEntryDeclaration& get_cache_entry(int index) const { return *cache_entries_[index]; }
+  // Which cache entries depend on each source, input and entry (for invalidation walks).
+  struct Dependents {
+    std::vector<int> of_source[kNumSources];  // by bit of Source
+    std::vector<std::vector<int>> of_input;  // by input port
+    std::vector<std::vector<int>> of_cache;  // by cache entry
+  };
+  const Dependents& GetDependents() const;
+  int num_scratch_entries() const { return static_cast<int>(scratch_models_.size()); }
+  const AbstractValue& get_scratch_model_value(int index) const { return *scratch_models_[index]; }
   std::unique_ptr<Context> DispatchCreateDefaultContext() const final;
   void DispatchSetDefaultContext(Context* context) const final;
   void DispatchCalcTimeDerivatives(const Context& context,

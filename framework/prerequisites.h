@@ -5,6 +5,7 @@
 /// DiagramBuilder::Build() reads them to decide direct feedthrough (an output whose
 /// prerequisites include an input depends on it directly) and to find algebraic loops.
 
+#include <bit>
 #include <cstdint>
 #include <initializer_list>
 #include <vector>
@@ -20,6 +21,10 @@ enum class Source : std::uint32_t {
   kParameters = 1u << 4,
   kAllInputs = 1u << 5,  ///< Every input port of the system.
 };
+/// The number of Sources (bits 0 .. kNumSources - 1), and the Sources that are the system's
+/// own values (every Source but kAllInputs).
+inline constexpr int kNumSources = std::countr_zero(static_cast<std::uint32_t>(Source::kAllInputs)) + 1;
+inline constexpr int kNumOwnSources = kNumSources - 1;
 
 /// A set of prerequisites: sources, specific input ports and other cache entries of the
 /// same system. The default-constructed set is empty (a constant).
@@ -32,7 +37,7 @@ class Prerequisites {
   /// feedthrough from every input.
   static Prerequisites All() {
     Prerequisites p;
-    p.sources_ = 0x3Fu;
+    p.sources_ = (1u << kNumSources) - 1u;
     return p;
   }
   /// Nothing: the value is a constant of the system.
@@ -41,7 +46,7 @@ class Prerequisites {
   /// output declared with this has no direct feedthrough.
   static Prerequisites AllButInputs() {
     Prerequisites p;
-    p.sources_ = 0x1Fu;
+    p.sources_ = (1u << kNumOwnSources) - 1u;
     return p;
   }
   /// The listed sources.

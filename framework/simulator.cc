@@ -123,8 +123,8 @@ void Simulator::BuildSlots() {
       updates_.push_back({k, u, 0, 0.0});
     if (!leaves[k]->per_step_updates().empty()) {
       per_step_update_leaves_.push_back(k);
-      per_step_update_reaches_f_.push_back(leaves[k]->num_continuous_states() > 0 ||
-                                           leaves[k]->num_output_ports() > 0);
+      if (leaves[k]->num_continuous_states() > 0 || leaves[k]->num_output_ports() > 0)
+        has_reaching_per_step_update_ = true;
     }
   }
   num_system_slots_ = static_cast<int>(slots_.size());
@@ -618,9 +618,13 @@ void Simulator::RunPerStepUpdates() {
   bool ran = false;
   bool f_changed = false;
   const internal::ContextRoot& root = context_->root_data();
+  // The last step's dense output (logs, a stop predicate's interpolation) is of the f it was
+  // taken with: made now, before an update can change f (DOP853 makes it on demand).
+  if (has_reaching_per_step_update_ && integrator_->CompleteDenseOutput())
+    SetContextState(integrator_->time(), integrator_->state());
   for (std::size_t i = 0; i < per_step_update_leaves_.size(); ++i) {
     LeafContext& leaf = context_->GetMutableLeafContext(per_step_update_leaves_[i]);
-    const std::uint64_t changes_before = root.leaf_changes;
+    const std::uint64_t changes_before = root.reaching_changes;
     for (const auto& update : leaf.get_leaf_system().per_step_updates()) {
       ran = true;
       evaluating_slot_ = -1;
@@ -632,7 +636,7 @@ void Simulator::RunPerStepUpdates() {
             " s, a per-step update of system '", leaf.get_leaf_system().GetPathName(), "'"));
       }
     }
-    if (root.leaf_changes == changes_before) continue;
+    if (root.reaching_changes == changes_before) continue;
     // The integrator holds the state: a change of it here would be lost without a word.
     POINCARE_THROW_UNLESS(
         root.xc == integrator_->state(), "Simulator::AdvanceTo(): at t = ",
@@ -640,7 +644,7 @@ void Simulator::RunPerStepUpdates() {
         leaf.get_leaf_system().GetPathName(), "' changed the continuous state; a per-step "
         "update may change discrete and abstract state only (a jump of the continuous state "
         "is a guard's reset).");
-    if (per_step_update_reaches_f_[i]) f_changed = true;
+    f_changed = true;
   }
   if (!ran) return;
   ResolveDerivativePlan();  // an update may have fixed an input (which drops the plan)

@@ -324,9 +324,9 @@ class Simulator {
   bool constants_pending_ = true;  // g_work_ has not got the constant slots' values yet
   std::vector<UpdateSlot> updates_;
   std::vector<int> per_step_update_leaves_;  // the leaves that declare per-step updates
-  // Per entry of per_step_update_leaves_: whether what the leaf's updates change can reach
-  // the derivatives (the leaf has continuous states or outputs).
-  std::vector<char> per_step_update_reaches_f_;
+  // Whether one of those leaves has continuous states or outputs, so that what its updates
+  // change can reach the derivatives.
+  bool has_reaching_per_step_update_ = false;
   Eigen::VectorXd g_prev_, g_work_;
   Eigen::VectorXd g_a_;  // the sample a crossing in the current step would start from
   Eigen::VectorXd x_work_;

@@ -265,7 +265,7 @@ TEST(SemiQuadWalkerTest, ControllerAndPlantShareOneEvaluationOfTheTerms) {
   ASSERT_EQ(xdot.size(), 14);  // the plant's 10, then the controller's integral
   // One evaluation of M, C v, G (and LDLT) for the plant's v' and the controller's torque.
   EXPECT_EQ(plant_context.cache_entry_computation_count(
-                plant.output_cache_index(plant.manipulator_terms_output_port().get_index())),
+                plant.GetCacheEntryIndex("output manipulator_terms")),
             1);
   // What the controller and the plant computed before they shared the terms, each from
   // the plant's functions: the same numbers to the bit.

@@ -211,7 +211,21 @@ TEST(StateOutputTest, IsTheStateSegmentAndFollowsTheState) {
   context->SetContinuousStateVector(Eigen::Vector3d(-1.0, -2.0, -3.0));
   EXPECT_THAT(system.get_output_port(0).Eval(*context),
               IsNear(Eigen::Vector2d(-2.0, -3.0), 0.0));
-  EXPECT_EQ(system.get_cache_entry(system.output_cache_index(0)).state_start, 1);
+}
+
+TEST(StateOutputTest, AStateOutputBeforeTheStateIsRefused) {
+  class Early final : public LeafSystem {
+   public:
+    Early() {
+      set_name("early");
+      DeclareStateOutputPort("x");
+      DeclareContinuousState(2);
+    }
+  };
+  EXPECT_THAT([] { Early(); },
+              testing::ThrowsWithMessage("output port 'x' of system 'early': the system has no "
+                                         "continuous state yet; declare the continuous state "
+                                         "first"));
 }
 
 TEST(StateOutputTest, ARangeOutsideTheStateIsRefusedWithTheRange) {
@@ -236,8 +250,73 @@ TEST(StateOutputTest, ARangeOutsideTheStateIsRefusedWithTheRange) {
     }
   };
   EXPECT_THAT([] { Shrinks(); },
-              testing::ThrowsWithMessage("system 'shrinks': the state output 'q' is elements "
-                                         "\\[0, 3\\), outside the new continuous state of 2"));
+              testing::ThrowsWithMessage("system 'shrinks': the state output 'q' \\(elements "
+                                         "\\[0, 3\\)\\) was declared on a continuous state of 3 "
+                                         "elements, and this one has 2"));
+}
+
+// A system that declares after it made a context: every Declare*() refuses, naming the
+// function, and leaves the system as it was (no port without its cache entry).
+class DeclaresLate final : public LeafSystem {
+ public:
+  DeclaresLate() {
+    set_name("late");
+    DeclareContinuousState(1);
+    DeclareVectorOutputPort(
+        "y", 1, [](const LeafContext& c, Eigen::VectorXd* y) { *y = c.get_continuous_state(); },
+        Prerequisites::Of({Source::kContinuousState}));
+  }
+  void DeclareMore(int which) {
+    auto calc = [](const LeafContext&, Eigen::VectorXd* y) { y->setZero(); };
+    switch (which) {
+      case 0: DeclareVectorOutputPort("z", 1, calc); break;
+      case 1: DeclareStateOutputPort("x"); break;
+      case 2: DeclareAbstractOutputPort<int>("n", 0, [](const LeafContext&, int*) {}); break;
+      case 3: DeclareVectorCacheEntry("c", 1, calc); break;
+      case 4: DeclareAbstractInputPort<int>("a", 0); break;
+      case 5: DeclareAbstractState<int>(0); break;
+    }
+  }
+};
+
+TEST(DeclarationTest, ADeclarationAfterAContextWasMadeIsRefusedAndLeavesNothing) {
+  const char* functions[] = {"DeclareVectorOutputPort\\(\\)", "DeclareStateOutputPort\\(\\)",
+                             "DeclareAbstractOutputPort\\(\\)", "DeclareVectorCacheEntry\\(\\)",
+                             "DeclareAbstractInputPort\\(\\)", "DeclareAbstractState\\(\\)"};
+  for (int which = 0; which < 6; ++which) {
+    DeclaresLate system;
+    system.CreateDefaultContext();
+    EXPECT_THAT([&] { system.DeclareMore(which); },
+                testing::ThrowsWithMessage(std::string("LeafSystem::") + functions[which] +
+                                           ": system 'late' already made a context"));
+    EXPECT_EQ(system.num_output_ports(), 1) << which;
+    EXPECT_EQ(system.num_input_ports(), 0) << which;
+    EXPECT_EQ(system.num_abstract_states(), 0) << which;
+    // The context it makes still has every declared entry, and evaluates.
+    const auto context = system.CreateDefaultContext();
+    EXPECT_EQ(system.get_output_port(0).Eval(*context).size(), 1) << which;
+  }
+}
+
+TEST(DeclarationTest, ACacheEntryIsFoundByNameOrTheEntriesAreListed) {
+  const DeclaresLate system;
+  EXPECT_EQ(system.GetCacheEntryIndex("output y"), 0);
+  EXPECT_THAT([&] { system.GetCacheEntryIndex("y"); },
+              testing::ThrowsWithMessage("system 'late' has no cache entry named 'y'; its "
+                                         "entries are 'output y'"));
+}
+
+TEST(DeclarationTest, AnEmptyPerStepUpdateIsRefused) {
+  class EmptyUpdate final : public LeafSystem {
+   public:
+    EmptyUpdate() {
+      set_name("empty");
+      DeclarePerStepUpdate({});
+    }
+  };
+  EXPECT_THAT([] { EmptyUpdate(); },
+              testing::ThrowsWithMessage("DeclarePerStepUpdate\\(\\): system 'empty': the update "
+                                         "function is empty"));
 }
 
 }  // namespace

@@ -284,6 +284,40 @@ TEST(EvaluationPlanTest, AStateOutputIsReadInPlaceWithoutAStep) {
   }
 }
 
+TEST(EvaluationPlanTest, ALeafLevelStateChangeReachesWhatReadsAStateOutputInPlace) {
+  // i1 (a state output, read in place by the gain's kernel) -> gain 3 -> i2. After one
+  // evaluation, i1's state set through its leaf context: the gain's output and i2's
+  // derivative are 3 * 5, as without the plan.
+  for (const bool plan : {true, false}) {
+    DiagramBuilder builder;
+    auto* one = builder.AddNamedSystem("one", std::make_unique<Gain>(0.0, 1));
+    auto* i1 = builder.AddNamedSystem("i1", std::make_unique<IntegratorSystem>(
+                                                 Eigen::VectorXd::Ones(1)));
+    auto* gain = builder.AddNamedSystem("gain", std::make_unique<Gain>(3.0, 1));
+    auto* i2 = builder.AddNamedSystem("i2", std::make_unique<IntegratorSystem>(1));
+    builder.Connect(i2->get_output_port(0), one->get_input_port(0));
+    builder.Connect(one->get_output_port(0), i1->get_input_port(0));
+    builder.Connect(i1->get_output_port(0), gain->get_input_port(0));
+    builder.Connect(gain->get_output_port(0), i2->get_input_port(0));
+    builder.ExportOutput(gain->get_output_port(0), "y");
+    const auto diagram = builder.Build();
+    const auto context = diagram->CreateDefaultContext();
+    context->set_evaluation_plan_enabled(plan);
+    Eigen::VectorXd xdot;
+    diagram->CalcTimeDerivatives(*context, &xdot);
+    ASSERT_EQ(xdot[1], 3.0) << plan;
+    auto& diagram_context = static_cast<DiagramContext&>(*context);
+    auto& leaf = static_cast<LeafContext&>(diagram_context.GetMutableSubcontext(1));
+    leaf.SetContinuousState(Eigen::VectorXd::Constant(1, 5.0));
+    EXPECT_EQ(diagram->get_output_port(0).Eval(*context)[0], 15.0) << plan;
+    diagram->CalcTimeDerivatives(*context, &xdot);
+    EXPECT_EQ(xdot[1], 15.0) << plan;
+    leaf.GetMutableContinuousState()[0] = 7.0;
+    diagram->CalcTimeDerivatives(*context, &xdot);
+    EXPECT_EQ(xdot[1], 21.0) << plan;
+  }
+}
+
 TEST(EvaluationPlanTest, RingsAndChainsSimulateToTheSameBitsWithoutThePlanOrCaching) {
   testing::CachingCheckOptions options;
   options.duration_sec = 5.0;

@@ -473,6 +473,31 @@ TEST(SimulatorPerStepUpdateTest, UpdateThatChangesTheDerivativesRestartsTheFirst
   }
 }
 
+// DOP853 makes its dense output on demand; without guards nothing asks for it inside the
+// step, so it is made before the update changes f (else the 3 extra stages would be of the
+// new f, and their evaluations would move the context off the step's end).
+TEST(SimulatorPerStepUpdateTest, Dop853LogsOfAStepBeforeAnUpdateAreOfTheFItWasTakenWith) {
+  SteppedLag lag;
+  SimulatorOptions options = TightOptions();
+  options.scheme = IntegrationScheme::kDormandPrince853;
+  options.integrator.max_step_sec = 0.05;
+  options.log_period_sec = 0.01;
+  Simulator simulator(lag, options);
+  simulator.EnableStateLogging();
+  const auto status = simulator.AdvanceTo(2.0);
+  ASSERT_TRUE(status.succeeded()) << status.FormatMessage();
+  EXPECT_EQ(simulator.get_context().get_time(), 2.0);
+  const auto& leaf = dynamic_cast<const LeafContext&>(simulator.get_context());
+  const double t_switch = leaf.get_discrete_state(1)[0];
+  const SignalLog& log = simulator.get_state_log();
+  ASSERT_GT(log.num_samples(), 150);
+  for (int k = 0; k < log.num_samples(); ++k) {
+    const double t = log.times()[k];
+    const double exact = t <= t_switch ? 0.0 : 1.0 - std::exp(-(t - t_switch));
+    EXPECT_NEAR(log.sample(k)[0], exact, 1e-9) << "t = " << t;
+  }
+}
+
 TEST(SimulatorPerStepUpdateTest, UpdateThatChangesTheContinuousStateSaysSo) {
   SteppedLag lag(/*change_continuous_state=*/true);
   Simulator simulator(lag, TightOptions());

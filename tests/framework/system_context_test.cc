@@ -37,6 +37,27 @@ TEST(SystemContextTest, AContextOfAnotherSystemWithTheSameNameSaysTheyAreTwoSyst
   }
 }
 
+TEST(SystemContextTest, EvalOutputOfTheOtherKindSaysWhichToUse) {
+  test::TestStringSource source;
+  source.set_name("words");
+  const std::unique_ptr<Context> context = source.CreateDefaultContext();
+  try {
+    context->EvalVectorOutput(0);
+    FAIL() << "no exception";
+  } catch (const std::exception& e) {
+    EXPECT_THAT(e.what(), HasSubstr("Context::EvalVectorOutput(): output port"));
+    EXPECT_THAT(e.what(), HasSubstr("(index 0) holds abstract values; use EvalAbstractOutput()"));
+  }
+  test::TestConstant constant(Eigen::VectorXd::Ones(1));
+  const std::unique_ptr<Context> vector_context = constant.CreateDefaultContext();
+  try {
+    vector_context->EvalAbstractOutput(0);
+    FAIL() << "no exception";
+  } catch (const std::exception& e) {
+    EXPECT_THAT(e.what(), HasSubstr("(index 0) holds vectors; use EvalVectorOutput()"));
+  }
+}
+
 TEST(SystemContextTest, EvalOutputOfAnIndexOutOfRangeNamesTheSystemAndItsOutputs) {
   test::TestConstant leaf(Eigen::VectorXd::Ones(2));
   leaf.set_name("source");

@@ -11,9 +11,11 @@
 
 #include "poincare/framework/diagram_builder.h"
 #include "poincare/framework/error.h"
+#include "poincare/framework/evaluation_plan.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/simulator.h"
 #include "poincare/systems/gain.h"
+#include "poincare/systems/integrator_system.h"
 #include "poincare/testing/matchers.h"
 
 namespace poincare {
@@ -114,16 +116,29 @@ TEST(LinearSystemTest, ZeroDOutputEvaluatesWithoutAnInput) {
 }
 
 TEST(LinearSystemTest, ASelectionOfStatesWithZeroDIsAStateOutput) {
-  auto state_start = [](const Eigen::MatrixXd& C, const Eigen::MatrixXd& D) {
-    const LinearSystem system(Eigen::Matrix3d::Identity(), Eigen::MatrixXd::Ones(3, 1), C, D);
-    return system.get_cache_entry(system.output_cache_index(0)).state_start;
+  // A state output gets no step in a diagram's evaluation plan: y feeds an integrator (a
+  // derivative kernel) whose own y feeds u back, so the plan's output steps are the
+  // LinearSystem's y (none if it is a state output) and nothing else.
+  auto output_steps = [](const Eigen::MatrixXd& C, const Eigen::MatrixXd& D) {
+    DiagramBuilder builder;
+    auto* system = builder.AddNamedSystem(
+        "linear", std::make_unique<LinearSystem>(Eigen::Matrix3d::Identity(),
+                                                 Eigen::MatrixXd::Ones(3, 1), C, D));
+    auto* sum = builder.AddNamedSystem("sum", std::make_unique<IntegratorSystem>(2));
+    auto* back = builder.AddNamedSystem("back", std::make_unique<Gain>(Eigen::MatrixXd::Ones(1, 2)));
+    builder.Connect(system->output_port(), sum->get_input_port(0));
+    builder.Connect(sum->get_output_port(0), back->get_input_port(0));
+    builder.Connect(back->get_output_port(0), system->get_input_port(0));
+    const auto diagram = builder.Build();
+    const auto context = diagram->CreateDefaultContext();
+    return context->GetDerivativePlan()->num_output_steps() - 1;  // less the gain's
   };
   const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(2, 1);
-  EXPECT_EQ(state_start(Eigen::MatrixXd{{0, 1, 0}, {0, 0, 1}}, zero), 1);
-  EXPECT_EQ(state_start(Eigen::MatrixXd{{1, 0, 0}, {0, 1, 0}}, zero), 0);
-  EXPECT_EQ(state_start(Eigen::MatrixXd{{0, 1, 0}, {1, 0, 0}}, zero), -1);  // a permutation
-  EXPECT_EQ(state_start(Eigen::MatrixXd{{0, 2, 0}, {0, 0, 1}}, zero), -1);  // a gain
-  EXPECT_EQ(state_start(Eigen::MatrixXd{{0, 1, 0}, {0, 0, 1}}, Eigen::MatrixXd{{0}, {1}}), -1);
+  EXPECT_EQ(output_steps(Eigen::MatrixXd{{0, 1, 0}, {0, 0, 1}}, zero), 0);
+  EXPECT_EQ(output_steps(Eigen::MatrixXd{{1, 0, 0}, {0, 1, 0}}, zero), 0);
+  EXPECT_EQ(output_steps(Eigen::MatrixXd{{0, 1, 0}, {1, 0, 0}}, zero), 1);  // a permutation
+  EXPECT_EQ(output_steps(Eigen::MatrixXd{{0, 2, 0}, {0, 0, 1}}, zero), 1);  // a gain
+  EXPECT_EQ(output_steps(Eigen::MatrixXd{{0, 1, 0}, {0, 0, 1}}, Eigen::MatrixXd{{0}, {1}}), 1);
   // And the value is those states.
   LinearSystem system(Eigen::Matrix3d::Identity(), Eigen::MatrixXd::Ones(3, 1),
                       Eigen::MatrixXd{{0, 1, 0}, {0, 0, 1}}, zero);

@@ -53,9 +53,7 @@ SimbodyPlantOptions ActuatedChainOptions() {
 }
 
 int ForwardDynamicsCacheIndex(const SimbodyPlant& plant) {
-  for (int c = 0; c < plant.num_cache_entries(); ++c)
-    if (plant.get_cache_entry(c).name == "forward_dynamics") return c;
-  return -1;
+  return plant.GetCacheEntryIndex("forward_dynamics");
 }
 
 LeafContext& AsLeaf(Context& context) { return static_cast<LeafContext&>(context); }

@@ -8,7 +8,6 @@
 #include <memory>
 #include <numbers>
 #include <random>
-#include <sstream>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -16,7 +15,11 @@
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/leaf_system.h"
+#include "poincare/testing/internal/central_differences.h"
+#include "poincare/testing/internal/missing_inputs.h"
 #include "poincare/testing/internal/named_items.h"
+#include "poincare/testing/internal/random_sampler.h"
+#include "poincare/testing/internal/report_format.h"
 #include "poincare/testing/matchers.h"
 
 namespace poincare::testing {
@@ -24,28 +27,16 @@ namespace poincare::testing {
 using ::testing::AssertionFailure;
 using ::testing::AssertionResult;
 using ::testing::AssertionSuccess;
+using internal::CentralDifferences;
+using internal::FixMissingInputsToZero;
+using internal::FormatMatrix;
 using internal::FormatNames;
 using internal::FormatVector;
+using internal::N;
+using internal::Sampler;
 using poincare::internal::StrCat;
 
 namespace {
-
-std::string N(double value) { return FormatNumber(value); }
-
-std::string FormatMatrix(const Eigen::MatrixXd& m) {
-  std::string out = "[";
-  for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    if (r > 0) out += "; ";
-    for (Eigen::Index c = 0; c < m.cols(); ++c) {
-      if (c > 0) out += ", ";
-      std::ostringstream os;
-      os.precision(6);
-      os << m(r, c);
-      out += os.str();
-    }
-  }
-  return out + "]";
-}
 
 // True if the two values differ: by more than `tolerance`, or, for tolerance 0, in any
 // bit (NaN equals NaN).
@@ -55,41 +46,12 @@ bool Differs(double a, double b, double tolerance) {
   return !(std::abs(a - b) <= tolerance);
 }
 
-// Fixes every input of the root context that has no value: vector inputs to zero, abstract
-// inputs to their model values.
-void FixMissingInputsToZero(const System& system, Context* context) {
-  for (int i = 0; i < system.num_input_ports(); ++i) {
-    const InputPort& input = system.get_input_port(i);
-    if (input.HasValue(*context)) continue;
-    if (input.get_data_type() == PortDataType::kVector)
-      context->FixInputPortValue(i, Eigen::VectorXd::Zero(input.size()));
-    else
-      context->FixInputPortAbstractValue(i, input.abstract_model_value()->Clone());
-  }
-}
-
 std::string DescribeInputElement(const InputPort& port, int j) {
   const std::string element = port.element_names().empty()
                                   ? StrCat(port.get_name(), "[", j, "]")
                                   : StrCat(port.get_name(), "/", port.element_names()[j]);
   return StrCat("u[", j, "] ('", element, "')");
 }
-
-// Uniform random numbers in [-1, 1] from a seeded generator.
-class Sampler {
- public:
-  explicit Sampler(unsigned seed) : engine_(seed) {}
-  double Next() { return distribution_(engine_); }
-  Eigen::VectorXd Vector(int size, double scale) {
-    Eigen::VectorXd v(size);
-    for (int i = 0; i < size; ++i) v[i] = scale * Next();
-    return v;
-  }
-
- private:
-  std::mt19937 engine_;
-  std::uniform_real_distribution<double> distribution_{-1.0, 1.0};
-};
 
 }  // namespace
 
@@ -238,23 +200,6 @@ void ValidateJacobianOptions(const JacobianCheckOptions& options, const char* fu
                             options.num_random_points >= 0 && options.state_perturbation >= 0.0,
                         function, ": invalid options: need relative_step > 0, tolerances >= 0, "
                         "num_random_points >= 0 and state_perturbation >= 0.");
-}
-
-// Central differences of f at z, column by column.
-Eigen::MatrixXd CentralDifferences(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
-                                   const Eigen::VectorXd& z, double relative_step, int rows) {
-  Eigen::MatrixXd numeric(rows, z.size());
-  for (Eigen::Index j = 0; j < z.size(); ++j) {
-    const double h = relative_step * std::max(1.0, std::abs(z[j]));
-    Eigen::VectorXd zp = z, zm = z;
-    zp[j] += h;
-    zm[j] -= h;
-    const Eigen::VectorXd fp = f(zp), fm = f(zm);
-    POINCARE_THROW_UNLESS(fp.size() == rows && fm.size() == rows, "the function returned a ",
-                          "vector of size ", fp.size(), " where ", rows, " was expected.");
-    numeric.col(j) = (fp - fm) / (zp[j] - zm[j]);
-  }
-  return numeric;
 }
 
 struct JacobianComparison {

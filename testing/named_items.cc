@@ -2,6 +2,7 @@
 
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_system.h"
+#include "poincare/testing/internal/report_format.h"
 
 namespace poincare::testing::internal {
 
@@ -81,22 +82,6 @@ NamedItem FindItem(const System& system, ItemKind kind, std::string_view name,
       function, ": the ", to_string(kind), " name '", name, "' is ambiguous in system '",
       system.GetPathName(), "': it matches ", FormatNames(matching),
       "; give more of the system path."));
-}
-
-std::string FormatNames(const std::vector<std::string>& names) {
-  if (names.empty()) return "(none)";
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "'" : ", '") + n + "'";
-  return out;
-}
-
-std::string FormatVector(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  std::string out = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
-    if (i > 0) out += ", ";
-    out += FormatNumber(v[i]);
-  }
-  return out + "]";
 }
 
 std::vector<std::string> ContinuousStateNames(const System& system) {

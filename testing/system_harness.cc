@@ -2,7 +2,9 @@
 
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_system.h"
+#include "poincare/testing/internal/missing_inputs.h"
 #include "poincare/testing/internal/named_items.h"
+#include "poincare/testing/internal/report_format.h"
 
 namespace poincare::testing {
 
@@ -93,14 +95,7 @@ SystemHarness& SystemHarness::FixInput(std::string_view port, double value) {
 }
 
 SystemHarness& SystemHarness::FixRemainingInputsToZero() {
-  for (int i = 0; i < system_->num_input_ports(); ++i) {
-    const InputPort& input = system_->get_input_port(i);
-    if (input.HasValue(*context_)) continue;
-    if (input.get_data_type() == PortDataType::kVector)
-      context_->FixInputPortValue(i, Eigen::VectorXd::Zero(input.size()));
-    else
-      context_->FixInputPortAbstractValue(i, input.abstract_model_value()->Clone());
-  }
+  internal::FixMissingInputsToZero(*system_, context_.get());
   return *this;
 }
 

@@ -2,7 +2,7 @@
 /// @file
 /// Internal to poincare::testing: finding the guards, continuous-state elements, numeric
 /// parameters and leaves of a System (a leaf or a diagram) by name, with the error messages
-/// the harness and the checks share, and number formatting for their reports.
+/// the harness and the checks share.
 ///
 /// Naming rule (the same as Simulator::StopAtGuard()): the full name of an item of a leaf
 /// is "<leaf path>/<name>", the leaf path being LeafSystem::GetPathName(); a name given by
@@ -13,8 +13,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "poincare/framework/system.h"
 
@@ -42,10 +40,6 @@ NamedItem FindItem(const System& system, ItemKind kind, std::string_view name,
 /// "guard", "continuous-state element", "numeric parameter" or "leaf system".
 const char* to_string(ItemKind kind);
 
-/// "'a', 'b'" or "(none)".
-std::string FormatNames(const std::vector<std::string>& names);
-/// "[0.5, -1]" with shortest round-trip numbers.
-std::string FormatVector(const Eigen::Ref<const Eigen::VectorXd>& v);
 /// The names of the continuous-state elements of the whole system, in
 /// Context::CopyContinuousStateVector() order.
 std::vector<std::string> ContinuousStateNames(const System& system);

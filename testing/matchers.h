@@ -248,7 +248,7 @@ double GetSpectralRadius(const T& s) {
 
 /// Matches a limit-cycle summary (any type with `is_stable` and `spectral_radius`, each a
 /// method or a data member: the analysis library's LimitCycleFinder summary, or
-/// ReturnMapEstimate from consistency_checks.h) that says the cycle is stable and whose
+/// ReturnMapEstimate from periodic_orbit_checks.h) that says the cycle is stable and whose
 /// spectral radius is below `max_spectral_radius` (1 by default; pass less to demand a
 /// margin). The explanation gives the spectral radius, the verdict, and the summary's
 /// multipliers and BriefReport() when it has them.

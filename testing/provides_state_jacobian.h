@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The interfaces through which a system hands its analytic derivatives to the checks in
-/// consistency_checks.h: plain callables, and a mixin for leaf systems.
+/// jacobian_checks.h: plain callables, and a mixin for leaf systems.
 ///
 /// These are the same shapes an analysis that uses variational equations needs (the state
 /// Jacobian df/dx along a trajectory, the sensitivity of the flow, the Jacobian of a reset),

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "poincare/framework/diagram_builder.h"
-#include "poincare/testing/consistency_checks.h"
+#include "poincare/testing/guard_reset_checks.h"
 #include "poincare/testing/matchers.h"
 #include "toolkit_test_systems.h"
 

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "poincare/framework/leaf_context.h"
-#include "poincare/testing/consistency_checks.h"
+#include "poincare/testing/jacobian_checks.h"
 #include "poincare/testing/matchers.h"
 #include "toolkit_test_systems.h"
 

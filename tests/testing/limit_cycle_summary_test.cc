@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "poincare/analysis/limit_cycle_finder.h"
-#include "poincare/testing/consistency_checks.h"
 #include "poincare/testing/matchers.h"
+#include "poincare/testing/periodic_orbit_checks.h"
 #include "toolkit_test_systems.h"
 
 namespace poincare {

@@ -2,8 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "poincare/testing/consistency_checks.h"
 #include "poincare/testing/matchers.h"
+#include "poincare/testing/mechanics_checks.h"
 #include "toolkit_test_systems.h"
 
 namespace poincare {

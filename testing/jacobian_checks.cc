@@ -76,13 +76,12 @@ JacobianComparison CompareJacobians(const Eigen::MatrixXd& analytic, const Eigen
   return result;
 }
 
-// The shared body of the Jacobian checks. For each point p (0: the given context), `set_up`
-// prepares a context, `variables` reads the differentiated variables from it, `f` evaluates
-// the function at given variables, `analytic` computes the user's Jacobian.
+// The shared body of the Jacobian checks. For each point p (0: the given context),
+// `make_point` prepares a context, `variables` reads the differentiated variables from it,
+// `f` evaluates the function at given variables, `analytic` computes the user's Jacobian.
 struct JacobianProblem {
   const char* function;
   std::string what;  // "the state Jacobian df/dx"
-  std::string of;    // "xdot"
   std::vector<std::string> row_names, col_names;
   std::function<std::unique_ptr<Context>(int point)> make_point;
   std::function<Eigen::VectorXd(const Context&)> variables;

@@ -8,12 +8,13 @@
 #include <iomanip>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
 #include <ceres/ceres.h>
 #include <glog/logging.h>
 
+#include "poincare/analysis/floquet.h"
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/leaf_system.h"
@@ -119,28 +120,6 @@ std::string FormatComplex(const std::complex<double>& z, int precision = 10) {
     out << z.real() << (z.imag() < 0 ? " - " : " + ") << std::abs(z.imag()) << "i";
   }
   return out.str();
-}
-
-Eigen::VectorXcd SortedEigenvalues(const Eigen::MatrixXd& m, Eigen::MatrixXcd* vectors = nullptr) {
-  if (m.size() == 0) return Eigen::VectorXcd();
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(m, vectors != nullptr);
-  Eigen::VectorXcd values = solver.eigenvalues();
-  std::vector<int> order(values.size());
-  for (int i = 0; i < values.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    const double da = std::abs(values[a]), db = std::abs(values[b]);
-    if (std::abs(da - db) > 1e-14 * std::max(da, db)) return da > db;
-    return values[a].imag() > values[b].imag();
-  });
-  Eigen::VectorXcd sorted(values.size());
-  Eigen::MatrixXcd sorted_vectors;
-  if (vectors != nullptr) sorted_vectors.resize(m.rows(), m.cols());
-  for (int i = 0; i < values.size(); ++i) {
-    sorted[i] = values[order[i]];
-    if (vectors != nullptr) sorted_vectors.col(i) = solver.eigenvectors().col(order[i]);
-  }
-  if (vectors != nullptr) *vectors = sorted_vectors;
-  return sorted;
 }
 
 // One leg of the shooting problem: from node i to node i+1.
@@ -325,157 +304,227 @@ void QuietCeresLogging() {
   });
 }
 
-LimitCycleSummary Find(const System& system, const Context& template_context,
-                       const LimitCycleFinderOptions& options,
-                       std::unique_ptr<Context>* cycle_context) {
-  QuietCeresLogging();
-  LimitCycleSummary summary;
-  summary.stability_margin = options.stability_margin;
-  summary.jacobian_method = options.jacobian.method;
-  summary.shooting = options.shooting;
-  const auto wall_start = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  };
-  Shared shared;
-  auto finish = [&](LimitCycleTermination termination, std::string message) {
-    summary.termination_type = termination;
-    summary.message = std::move(message);
-    summary.converged = termination == LimitCycleTermination::kConvergence;
+// How a step ended the search: the summary's termination and message.
+struct Ending {
+  LimitCycleTermination termination;
+  std::string message;
+};
+// A step's result: nothing to continue with the next step, or the end of the search.
+using Outcome = std::optional<Ending>;
+
+// What the steps of the search share: the problem, the legs between the nodes, the nodes'
+// points (Ceres' unknowns), the runs at the fixed point and the summary being filled in.
+struct Search {
+  Search(const System& system_in, const LimitCycleFinderOptions& options_in)
+      : system(system_in), options(options_in), wall_start(std::chrono::steady_clock::now()) {
+    summary.stability_margin = options.stability_margin;
+    summary.jacobian_method = options.jacobian.method;
+    summary.shooting = options.shooting;
+  }
+  int num_nodes() const { return static_cast<int>(node_sections.size()); }
+
+  // The summary with the ending and the totals.
+  LimitCycleSummary Finish(Ending ending) {
+    summary.termination_type = ending.termination;
+    summary.message = std::move(ending.message);
+    summary.converged = ending.termination == LimitCycleTermination::kConvergence;
     summary.num_simulations = shared.simulations;
-    summary.wall_time_in_seconds = elapsed();
+    summary.wall_time_in_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return summary;
-  };
+  }
 
-  std::string why;
-  if (!options.IsValid(&why)) return finish(LimitCycleTermination::kInvalidOptions, why);
-
-  // The nodes' sections.
+  const System& system;
+  const LimitCycleFinderOptions& options;
+  const std::chrono::steady_clock::time_point wall_start;
+  LimitCycleSummary summary;
+  Shared shared;
+  // Node i's section; the nodes are the sections crossed in one period, in order.
   std::vector<PoincareSection> node_sections;
+  ReturnMapOptions map_options;
+  // Leg i runs from node i to node i + 1 (mod m).
+  std::vector<std::unique_ptr<Leg>> legs;
+  // The nodes' points in their sections' coordinates; Ceres changes them in place.
+  std::vector<Eigen::VectorXd> nodes;
+  // At the fixed point: each leg's run, and whether the orbit is smooth.
+  std::vector<std::shared_ptr<const ReturnMapResult>> runs;
+  bool smooth = false;
+};
+
+// The nodes' sections and the return maps between them, which also checks every section
+// name against the system: single shooting has one node whose map crosses it k times;
+// multiple shooting one node per crossing of [section, intermediate_sections...] in a period.
+Outcome MakeLegs(Search* s, const Context& template_context) {
+  const LimitCycleFinderOptions& options = s->options;
   if (options.shooting == ShootingMethod::kSingle) {
-    node_sections.push_back(options.section);
+    s->node_sections.push_back(options.section);
   } else {
     for (int k = 0; k < options.crossings_per_period; ++k) {
-      node_sections.push_back(options.section);
-      for (const PoincareSection& s : options.intermediate_sections) node_sections.push_back(s);
+      s->node_sections.push_back(options.section);
+      for (const PoincareSection& section : options.intermediate_sections)
+        s->node_sections.push_back(section);
     }
   }
-  const int m = static_cast<int>(node_sections.size());
-  summary.num_nodes = m;
-  std::vector<std::unique_ptr<Leg>> legs;
-  ReturnMapOptions map_options;
-  map_options.simulator = options.simulator;
-  map_options.max_return_time_sec = options.max_return_time_sec;
-  map_options.crossings = options.shooting == ShootingMethod::kSingle ? options.crossings_per_period : 1;
+  const int m = s->num_nodes();
+  s->summary.num_nodes = m;
+  s->map_options.simulator = options.simulator;
+  s->map_options.max_return_time_sec = options.max_return_time_sec;
+  s->map_options.crossings =
+      options.shooting == ShootingMethod::kSingle ? options.crossings_per_period : 1;
   try {
-    system.ValidateContext(template_context, "FindLimitCycle()");
+    s->system.ValidateContext(template_context, "FindLimitCycle()");
     for (int i = 0; i < m; ++i) {
       auto leg = std::make_unique<Leg>();
-      leg->map = std::make_unique<ReturnMap>(system, node_sections[i], node_sections[(i + 1) % m],
-                                             map_options);
-      legs.push_back(std::move(leg));
+      leg->map = std::make_unique<ReturnMap>(s->system, s->node_sections[i],
+                                             s->node_sections[(i + 1) % m], s->map_options);
+      s->legs.push_back(std::move(leg));
     }
   } catch (const std::exception& e) {
-    return finish(LimitCycleTermination::kInvalidOptions, std::string("FindLimitCycle(): ") + e.what());
+    return Ending{LimitCycleTermination::kInvalidOptions,
+                  std::string("FindLimitCycle(): ") + e.what()};
   }
-  summary.coordinate_names = legs[0]->map->from_chart().GetCoordinateNames();
+  s->summary.coordinate_names = s->legs[0]->map->from_chart().GetCoordinateNames();
   try {
     // The names given to IgnoreInStateCheck() must be state elements.
     for (int i = 0; i < m; ++i)
-      CheckStateReturn(legs[i]->map->to_chart(), template_context, template_context, 1.0);
+      CheckStateReturn(s->legs[i]->map->to_chart(), template_context, template_context, 1.0);
   } catch (const std::exception& e) {
-    return finish(LimitCycleTermination::kInvalidOptions, std::string("FindLimitCycle(): ") + e.what());
+    return Ending{LimitCycleTermination::kInvalidOptions,
+                  std::string("FindLimitCycle(): ") + e.what()};
   }
+  return std::nullopt;
+}
 
-  // Node 0's template: the first crossing after the warm-up.
+// Node 0's template context (the first crossing of its section after the warm-up) and its
+// start (the initial guess, or the template's own coordinates).
+Outcome StartAtNodeZero(Search* s, const Context& template_context) {
+  const LimitCycleFinderOptions& options = s->options;
   std::unique_ptr<Context> node_context;
-  {
-    ReturnMapOptions warm = map_options;
-    warm.crossings = 1 + options.warmup_crossings;
-    if (options.template_on_section) warm.crossings = std::max(1, options.warmup_crossings);
-    if (options.template_on_section && options.warmup_crossings == 0) {
-      node_context = template_context.Clone();
-    } else {
-      const ReturnMap warmup(system, node_sections[0], node_sections[0], warm);
-      ReturnMapResult r = warmup.CalcFromContext(template_context);
-      ++shared.simulations;
-      if (!r.succeeded())
-        return finish(LimitCycleTermination::kFailure,
-                      "FindLimitCycle(): from the template context to the section: " + r.message);
-      node_context = std::move(r.context);
-    }
+  ReturnMapOptions warm = s->map_options;
+  warm.crossings = 1 + options.warmup_crossings;
+  if (options.template_on_section) warm.crossings = std::max(1, options.warmup_crossings);
+  if (options.template_on_section && options.warmup_crossings == 0) {
+    node_context = template_context.Clone();
+  } else {
+    const ReturnMap warmup(s->system, s->node_sections[0], s->node_sections[0], warm);
+    ReturnMapResult r = warmup.CalcFromContext(template_context);
+    ++s->shared.simulations;
+    if (!r.succeeded())
+      return Ending{LimitCycleTermination::kFailure,
+                    "FindLimitCycle(): from the template context to the section: " + r.message};
+    node_context = std::move(r.context);
   }
-  Eigen::VectorXd xi0 = legs[0]->map->from_chart().CalcCoordinates(*node_context);
+  Eigen::VectorXd xi0 = s->legs[0]->map->from_chart().CalcCoordinates(*node_context);
   if (options.initial_guess.size() > 0) {
     if (options.initial_guess.size() != xi0.size())
-      return finish(LimitCycleTermination::kInvalidOptions,
+      return Ending{LimitCycleTermination::kInvalidOptions,
                     internal::StrCat("LimitCycleFinderOptions::initial_guess has ",
                                      options.initial_guess.size(), " elements but the section has ",
                                      xi0.size(), " coordinates (",
-                                     internal::StrCat(summary.coordinate_names.size()), ")."));
+                                     internal::StrCat(s->summary.coordinate_names.size()), ").")};
     xi0 = options.initial_guess;
   }
-  summary.initial_guess = xi0;
+  s->summary.initial_guess = xi0;
+  s->nodes.assign(s->num_nodes(), Eigen::VectorXd());
+  s->nodes[0] = xi0;
+  s->legs[0]->template_context = std::move(node_context);
+  return std::nullopt;
+}
 
-  // Templates and starting points of the other nodes: simulate leg by leg from node 0.
-  std::vector<Eigen::VectorXd> nodes(m);
-  nodes[0] = xi0;
-  legs[0]->template_context = std::move(node_context);
+// The other nodes' templates and starting points, simulated leg by leg from node 0; then the
+// maps again, with a minimum return time now that each leg's duration is known (so that a
+// crossing just after the start is not taken for the return).
+Outcome StartTheOtherNodes(Search* s) {
+  const int m = s->num_nodes();
   for (int i = 0; i < m; ++i) {
-    const ReturnMapResult r = legs[i]->map->Calc(*legs[i]->template_context, nodes[i]);
-    ++shared.simulations;
+    const ReturnMapResult r = s->legs[i]->map->Calc(*s->legs[i]->template_context, s->nodes[i]);
+    ++s->shared.simulations;
     if (!r.succeeded())
-      return finish(LimitCycleTermination::kFailure,
+      return Ending{LimitCycleTermination::kFailure,
                     internal::StrCat("FindLimitCycle(): the return map fails at the start", m > 1 ?
                                      internal::StrCat(" (leg ", i, " of ", m, ")") : std::string(),
-                                     ": ", r.message));
-    legs[i]->initial_time_sec = r.return_time_sec;
+                                     ": ", r.message)};
+    s->legs[i]->initial_time_sec = r.return_time_sec;
     if (i + 1 < m) {
-      nodes[i + 1] = r.point;
-      legs[i + 1]->template_context = r.context->Clone();
+      s->nodes[i + 1] = r.point;
+      s->legs[i + 1]->template_context = r.context->Clone();
     }
   }
-  // Rebuild the maps with the minimum return time now that the legs' durations are known.
   for (int i = 0; i < m; ++i) {
-    ReturnMapOptions leg_options = map_options;
+    ReturnMapOptions leg_options = s->map_options;
     leg_options.min_return_time_sec = std::min(
-        options.min_return_fraction * legs[i]->initial_time_sec / map_options.crossings,
-        0.5 * options.max_return_time_sec);
-    legs[i]->map = std::make_unique<ReturnMap>(system, node_sections[i], node_sections[(i + 1) % m],
-                                               leg_options);
+        s->options.min_return_fraction * s->legs[i]->initial_time_sec / s->map_options.crossings,
+        0.5 * s->options.max_return_time_sec);
+    s->legs[i]->map = std::make_unique<ReturnMap>(s->system, s->node_sections[i],
+                                                  s->node_sections[(i + 1) % m], leg_options);
   }
+  return std::nullopt;
+}
 
-  // The Ceres problem.
+// |r|_2 over every leg at `points`; false in *ok if a leg's map fails there.
+double ResidualNorm(Search* s, const std::vector<Eigen::VectorXd>& points, bool* ok) {
+  const int m = s->num_nodes();
+  double sum = 0.0;
+  *ok = true;
+  for (int i = 0; i < m; ++i) {
+    const std::shared_ptr<const ReturnMapResult> run =
+        EvaluateLeg(s->legs[i].get(), &s->shared, points[i]);
+    if (run == nullptr) {
+      *ok = false;
+      return -1.0;
+    }
+    sum += s->legs[i]->map->to_chart().Difference(run->point, points[(i + 1) % m]).squaredNorm();
+  }
+  return std::sqrt(sum);
+}
+
+// Why the iterations ended away from a fixed point, from Ceres' termination and what the
+// evaluations recorded.
+std::string NoConvergenceReason(const ceres::Solver::Summary& ceres_summary, const Shared& shared,
+                                int max_iterations) {
+  std::string reason;
+  if (ceres_summary.termination_type == ceres::FAILURE) {
+    reason = "Ceres failed: " + ceres_summary.message +
+             (shared.last_failure.empty() ? "" : " Last failure: " + shared.last_failure);
+  } else if (ceres_summary.termination_type == ceres::NO_CONVERGENCE) {
+    reason = internal::StrCat("the iteration limit (", max_iterations, ") was reached");
+  } else {
+    reason = "the iterations stalled at a point where |P(x) - x| no longer decreases (a "
+             "local minimum of the residual, not a fixed point: there is no cycle near this "
+             "start, or the return map is not smooth there)";
+  }
+  if (!shared.first_event_change.empty())
+    reason += "; the return map is not smooth at some trial points: " + shared.first_event_change;
+  if (shared.failures > 0 && ceres_summary.termination_type != ceres::FAILURE)
+    reason += internal::StrCat("; ", shared.failures, " trial points had no valid return (last: ",
+                               shared.last_failure, ")");
+  return reason;
+}
+
+// The Ceres solve of r = 0 from the nodes' starting points (none if the start already is a
+// fixed point), then the end point's residual: a fixed point of the coordinates, or the reason
+// there is none.
+Outcome SolveWithCeres(Search* s) {
+  const LimitCycleFinderOptions& options = s->options;
+  LimitCycleSummary& summary = s->summary;
+  const int m = s->num_nodes();
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
   for (int i = 0; i < m; ++i) {
-    auto* cost = new LegCost(legs[i].get(), &shared, options.jacobian, m == 1,
+    auto* cost = new LegCost(s->legs[i].get(), &s->shared, options.jacobian, m == 1,
                              options.residual_tolerance);
     if (m == 1) {
-      problem.AddResidualBlock(cost, nullptr, nodes[0].data());
+      problem.AddResidualBlock(cost, nullptr, s->nodes[0].data());
     } else {
-      problem.AddResidualBlock(cost, nullptr, nodes[i].data(), nodes[(i + 1) % m].data());
+      problem.AddResidualBlock(cost, nullptr, s->nodes[i].data(), s->nodes[(i + 1) % m].data());
     }
   }
-  auto residual_norm = [&](const std::vector<Eigen::VectorXd>& points, bool* ok) {
-    double sum = 0.0;
-    *ok = true;
-    for (int i = 0; i < m; ++i) {
-      const std::shared_ptr<const ReturnMapResult> run = EvaluateLeg(legs[i].get(), &shared, points[i]);
-      if (run == nullptr) {
-        *ok = false;
-        return -1.0;
-      }
-      sum += legs[i]->map->to_chart().Difference(run->point, points[(i + 1) % m]).squaredNorm();
-    }
-    return std::sqrt(sum);
-  };
   bool ok = true;
-  summary.initial_residual_norm = residual_norm(nodes, &ok);
+  summary.initial_residual_norm = ResidualNorm(s, s->nodes, &ok);
   if (!ok)
-    return finish(LimitCycleTermination::kFailure,
-                  "FindLimitCycle(): the return map fails at the start: " + shared.last_failure);
+    return Ending{LimitCycleTermination::kFailure,
+                  "FindLimitCycle(): the return map fails at the start: " + s->shared.last_failure};
 
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::DENSE_QR;
@@ -498,209 +547,228 @@ LimitCycleSummary Find(const System& system, const Context& template_context,
     summary.num_iterations = 0;
     summary.num_successful_iterations = 0;
   }
-  for (int i = 0; i < m; ++i) WrapPeriodic(legs[i]->map->from_chart(), &nodes[i]);
-  summary.residual_norm = residual_norm(nodes, &ok);
-  summary.fixed_point = nodes[0];
-  summary.shooting_points = nodes;
-  if (!ok) {
-    return finish(LimitCycleTermination::kFailure,
+  for (int i = 0; i < m; ++i) WrapPeriodic(s->legs[i]->map->from_chart(), &s->nodes[i]);
+  summary.residual_norm = ResidualNorm(s, s->nodes, &ok);
+  summary.fixed_point = s->nodes[0];
+  summary.shooting_points = s->nodes;
+  if (!ok)
+    return Ending{LimitCycleTermination::kFailure,
                   "FindLimitCycle(): the return map fails at the final point: " +
-                      shared.last_failure);
-  }
-  const bool found = summary.residual_norm <= options.residual_tolerance;
-  if (!found) {
-    std::string reason;
-    if (ceres_summary.termination_type == ceres::FAILURE) {
-      reason = "Ceres failed: " + ceres_summary.message +
-               (shared.last_failure.empty() ? "" : " Last failure: " + shared.last_failure);
-    } else if (ceres_summary.termination_type == ceres::NO_CONVERGENCE) {
-      reason = internal::StrCat("the iteration limit (", options.max_iterations,
-                                ") was reached");
-    } else {
-      reason = "the iterations stalled at a point where |P(x) - x| no longer decreases (a "
-               "local minimum of the residual, not a fixed point: there is no cycle near this "
-               "start, or the return map is not smooth there)";
-    }
-    if (!shared.first_event_change.empty())
-      reason += "; the return map is not smooth at some trial points: " + shared.first_event_change;
-    if (shared.failures > 0 && ceres_summary.termination_type != ceres::FAILURE)
-      reason += internal::StrCat("; ", shared.failures,
-                                 " trial points had no valid return (last: ", shared.last_failure,
-                                 ")");
-    return finish(LimitCycleTermination::kNoConvergence,
-                  internal::StrCat("FindLimitCycle(): no limit cycle found: |P(x) - x| = ",
-                                   FormatNumber(summary.residual_norm), " > residual_tolerance = ",
-                                   FormatNumber(options.residual_tolerance), " after ",
-                                   summary.num_iterations, " iterations: ", reason, "."));
-  }
+                      s->shared.last_failure};
+  if (summary.residual_norm <= options.residual_tolerance) return std::nullopt;
+  return Ending{LimitCycleTermination::kNoConvergence,
+                internal::StrCat("FindLimitCycle(): no limit cycle found: |P(x) - x| = ",
+                                 FormatNumber(summary.residual_norm), " > residual_tolerance = ",
+                                 FormatNumber(options.residual_tolerance), " after ",
+                                 summary.num_iterations, " iterations: ",
+                                 NoConvergenceReason(ceres_summary, s->shared,
+                                                     options.max_iterations),
+                                 ".")};
+}
 
-  // A fixed point of the return map where the vector field vanishes is an equilibrium that
-  // the section passes through (a zero-amplitude "cycle"), not a limit cycle.
-  if (node_sections[0].kind() != PoincareSection::Kind::kDiscreteUpdate &&
-      system.num_continuous_states() > 0) {
-    std::unique_ptr<Context> at =
-        legs[0]->map->from_chart().MakeContext(*legs[0]->template_context, nodes[0]);
-    Eigen::VectorXd xdot;
-    system.CalcTimeDerivatives(*at, &xdot);
-    const Eigen::VectorXd x = at->CopyContinuousStateVector();
-    const double scale = std::max(1.0, x.cwiseAbs().maxCoeff());
-    if (xdot.cwiseAbs().maxCoeff() <= 1e-8 * scale)
-      return finish(LimitCycleTermination::kNoConvergence,
-                    internal::StrCat("FindLimitCycle(): no limit cycle: the iterations converged "
-                                     "to an equilibrium on the section (|x'| = ",
-                                     FormatNumber(xdot.cwiseAbs().maxCoeff()),
-                                     " at the fixed point), where orbits shrink to a point."));
-  }
+// A fixed point of the return map where the vector field vanishes is an equilibrium that the
+// section passes through (a zero-amplitude "cycle"), not a limit cycle.
+Outcome RejectEquilibrium(Search* s) {
+  if (s->node_sections[0].kind() == PoincareSection::Kind::kDiscreteUpdate ||
+      s->system.num_continuous_states() == 0)
+    return std::nullopt;
+  std::unique_ptr<Context> at =
+      s->legs[0]->map->from_chart().MakeContext(*s->legs[0]->template_context, s->nodes[0]);
+  Eigen::VectorXd xdot;
+  s->system.CalcTimeDerivatives(*at, &xdot);
+  const Eigen::VectorXd x = at->CopyContinuousStateVector();
+  const double scale = std::max(1.0, x.cwiseAbs().maxCoeff());
+  if (xdot.cwiseAbs().maxCoeff() > 1e-8 * scale) return std::nullopt;
+  return Ending{LimitCycleTermination::kNoConvergence,
+                internal::StrCat("FindLimitCycle(): no limit cycle: the iterations converged to "
+                                 "an equilibrium on the section (|x'| = ",
+                                 FormatNumber(xdot.cwiseAbs().maxCoeff()),
+                                 " at the fixed point), where orbits shrink to a point.")};
+}
 
-  // The cycle: legs' times and events, and the whole state's return.
+// The cycle at the fixed point: each leg's run, time and events, the period, whether the orbit
+// is smooth (a continuous section, no resets, no discrete updates), and the cycle's context.
+Outcome EvaluateCycle(Search* s, std::unique_ptr<Context>* cycle_context) {
+  LimitCycleSummary& summary = s->summary;
+  const int m = s->num_nodes();
   summary.period_sec = 0.0;
-  bool smooth = node_sections[0].kind() != PoincareSection::Kind::kDiscreteUpdate;
-  std::vector<std::shared_ptr<const ReturnMapResult>> runs(m);
+  s->smooth = s->node_sections[0].kind() != PoincareSection::Kind::kDiscreteUpdate;
+  s->runs.resize(m);
   for (int i = 0; i < m; ++i) {
-    runs[i] = EvaluateLeg(legs[i].get(), &shared, nodes[i]);
-    if (runs[i] == nullptr)
-      return finish(LimitCycleTermination::kFailure,
+    s->runs[i] = EvaluateLeg(s->legs[i].get(), &s->shared, s->nodes[i]);
+    if (s->runs[i] == nullptr)
+      return Ending{LimitCycleTermination::kFailure,
                     "FindLimitCycle(): the return map fails at the fixed point: " +
-                        shared.last_failure);
-    summary.leg_times_sec.push_back(runs[i]->return_time_sec);
-    summary.period_sec += runs[i]->return_time_sec;
-    for (const EventRecord& e : runs[i]->events.records()) summary.events.push_back(e);
-    if (!GetEventSequence(system, *runs[i]).names.empty() || runs[i]->num_discrete_updates > 0)
-      smooth = false;
+                        s->shared.last_failure};
+    summary.leg_times_sec.push_back(s->runs[i]->return_time_sec);
+    summary.period_sec += s->runs[i]->return_time_sec;
+    for (const EventRecord& e : s->runs[i]->events.records()) summary.events.push_back(e);
+    if (!GetEventSequence(s->system, *s->runs[i]).names.empty() ||
+        s->runs[i]->num_discrete_updates > 0)
+      s->smooth = false;
   }
-  summary.is_smooth = smooth;
+  summary.is_smooth = s->smooth;
   if (cycle_context != nullptr)
-    *cycle_context = legs[0]->map->from_chart().MakeContext(*legs[0]->template_context, nodes[0]);
-  const double state_tolerance = options.state_tolerance_factor * options.residual_tolerance;
+    *cycle_context =
+        s->legs[0]->map->from_chart().MakeContext(*s->legs[0]->template_context, s->nodes[0]);
+  return std::nullopt;
+}
+
+// The section's coordinates return; the whole state must too (an element that is neither a
+// coordinate nor rebuilt by the embedding could differ, and then the point is no cycle).
+Outcome CheckWholeStateReturns(Search* s) {
+  LimitCycleSummary& summary = s->summary;
+  const int m = s->num_nodes();
+  const double state_tolerance = s->options.state_tolerance_factor * s->options.residual_tolerance;
   for (int i = 0; i < m; ++i) {
     const int next = (i + 1) % m;
+    const Leg& to = *s->legs[next];
     const std::unique_ptr<Context> start =
-        legs[next]->map->from_chart().MakeContext(*legs[next]->template_context, nodes[next]);
+        to.map->from_chart().MakeContext(*to.template_context, s->nodes[next]);
     int reruns = 0;
-    summary.state_check = CheckStateReturnOfCycle(*legs[next]->map, *start, *runs[i]->context,
-                                                  *runs[next]->context, state_tolerance, &reruns);
-    shared.simulations += reruns;
+    summary.state_check = CheckStateReturnOfCycle(*to.map, *start, *s->runs[i]->context,
+                                                  *s->runs[next]->context, state_tolerance, &reruns);
+    s->shared.simulations += reruns;
     if (summary.state_check.returned) continue;
-    const bool has_embedding = node_sections[next].has_embedding();
-    return finish(
+    const PoincareSection& section = s->node_sections[next];
+    return Ending{
         LimitCycleTermination::kStateDoesNotReturn,
         internal::StrCat(
             "FindLimitCycle(): no limit cycle: the section's coordinates return (|P(x) - x| = ",
             FormatNumber(summary.residual_norm), ") but the whole state does not",
             m > 1 ? internal::StrCat(" (leg ", i, " to node ", next, ")") : std::string(), ": ",
             summary.state_check.message, ". Every state element that can differ between points "
-            "of ", node_sections[next].GetDescription(), " must be a coordinate, or be rebuilt "
+            "of ", section.GetDescription(), " must be a coordinate, or be rebuilt "
             "from the coordinates by ",
-            has_embedding ? "its embedding (which does not rebuild these)"
-                          : "an embedding (PoincareSection::SetEmbedding())",
+            section.has_embedding() ? "its embedding (which does not rebuild these)"
+                                    : "an embedding (PoincareSection::SetEmbedding())",
             "; an element that does not act on the flow can be left out with "
-            "PoincareSection::IgnoreInStateCheck()."));
+            "PoincareSection::IgnoreInStateCheck().")};
   }
+  return std::nullopt;
+}
 
-  // The Jacobian and multipliers.
-  if (options.compute_multipliers) {
-    const int n = static_cast<int>(nodes[0].size());
-    Eigen::MatrixXd J = Eigen::MatrixXd::Identity(n, n);
-    Eigen::MatrixXd J_coarse = Eigen::MatrixXd::Identity(n, n);
-    bool estimated = options.extrapolate_jacobian;
-    for (int i = 0; i < m; ++i) {
-      ReturnMapJacobian leg_jacobian;
-      if (!JacobianOfLeg(legs[i].get(), &shared, options.jacobian, nodes[i], *runs[i],
-                         &leg_jacobian))
-        return finish(LimitCycleTermination::kFailure,
-                      "FindLimitCycle(): a cycle was found but its Jacobian failed: " +
-                          shared.last_failure);
-      if (!leg_jacobian.event_change.empty() && options.jacobian.require_same_events) {
-        summary.event_change = leg_jacobian.event_change;
-        return finish(
-            LimitCycleTermination::kNotSmooth,
-            internal::StrCat("FindLimitCycle(): a fixed point was found (|P(x) - x| = ",
-                             FormatNumber(summary.residual_norm), ", period ",
-                             FormatNumber(summary.period_sec), " s) but the return map is not "
-                             "smooth there, so it has no multipliers: ", m > 1 ?
-                             internal::StrCat("on leg ", i, ", ") : std::string(),
-                             leg_jacobian.event_change,
-                             " (the perturbed event sequence differs from the nominal one)."));
-      }
-      if (options.extrapolate_jacobian && leg_jacobian.steps.size() > 0) {
-        const int before = leg_jacobian.num_simulations;
-        leg_jacobian = ExtrapolateReturnMapJacobian(*legs[i]->map, *legs[i]->template_context,
-                                                    nodes[i], options.jacobian, *runs[i],
-                                                    leg_jacobian);
-        shared.simulations += leg_jacobian.num_simulations - before;
-      }
-      estimated = estimated && leg_jacobian.error_estimate >= 0.0;
-      J = leg_jacobian.jacobian * J;
-      if (estimated) J_coarse = leg_jacobian.coarse_jacobian * J_coarse;
+// The return-map Jacobian at the fixed point (the legs' Jacobians multiplied around the cycle
+// from node 0), refined by extrapolation where asked, its multipliers and spectral radius, and
+// the error estimates from the coarser Jacobian. A map that is not smooth there has none.
+Outcome ReturnMapMultipliers(Search* s) {
+  const LimitCycleFinderOptions& options = s->options;
+  LimitCycleSummary& summary = s->summary;
+  const int m = s->num_nodes();
+  const int n = static_cast<int>(s->nodes[0].size());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd J_coarse = Eigen::MatrixXd::Identity(n, n);
+  bool estimated = options.extrapolate_jacobian;
+  for (int i = 0; i < m; ++i) {
+    Leg& leg = *s->legs[i];
+    ReturnMapJacobian leg_jacobian;
+    if (!JacobianOfLeg(&leg, &s->shared, options.jacobian, s->nodes[i], *s->runs[i],
+                       &leg_jacobian))
+      return Ending{LimitCycleTermination::kFailure,
+                    "FindLimitCycle(): a cycle was found but its Jacobian failed: " +
+                        s->shared.last_failure};
+    if (!leg_jacobian.event_change.empty() && options.jacobian.require_same_events) {
+      summary.event_change = leg_jacobian.event_change;
+      return Ending{
+          LimitCycleTermination::kNotSmooth,
+          internal::StrCat("FindLimitCycle(): a fixed point was found (|P(x) - x| = ",
+                           FormatNumber(summary.residual_norm), ", period ",
+                           FormatNumber(summary.period_sec), " s) but the return map is not "
+                           "smooth there, so it has no multipliers: ", m > 1 ?
+                           internal::StrCat("on leg ", i, ", ") : std::string(),
+                           leg_jacobian.event_change,
+                           " (the perturbed event sequence differs from the nominal one).")};
     }
-    if (estimated) {
-      summary.jacobian_error_estimate = (J - J_coarse).cwiseAbs().maxCoeff();
-      const Eigen::VectorXcd fine = SortedEigenvalues(J), coarse = SortedEigenvalues(J_coarse);
-      summary.multiplier_error_estimate = 0.0;
-      for (int k = 0; k < fine.size(); ++k)
-        summary.multiplier_error_estimate = std::max(
-            summary.multiplier_error_estimate, (coarse.array() - fine[k]).abs().minCoeff());
+    if (options.extrapolate_jacobian && leg_jacobian.steps.size() > 0) {
+      const int before = leg_jacobian.num_simulations;
+      leg_jacobian = ExtrapolateReturnMapJacobian(*leg.map, *leg.template_context, s->nodes[i],
+                                                  options.jacobian, *s->runs[i], leg_jacobian);
+      s->shared.simulations += leg_jacobian.num_simulations - before;
     }
-    summary.return_map_jacobian = J;
-    summary.multipliers = SortedEigenvalues(J);
-    summary.spectral_radius = summary.multipliers.size() > 0 ? summary.multipliers.cwiseAbs().maxCoeff() : 0.0;
-    summary.floquet_multipliers = summary.multipliers;
-    if (smooth && options.compute_monodromy && system.num_continuous_states() > 0) {
-      std::unique_ptr<Context> start =
-          legs[0]->map->from_chart().MakeContext(*legs[0]->template_context, nodes[0]);
-      // The variational equations first: on a smooth orbit they are the direct method, and
-      // their error does not grow with the entries of the monodromy matrix as a difference
-      // of two runs does. Central differences if they fail.
-      ReturnMapJacobianOptions monodromy_options = options.jacobian;
-      monodromy_options.method = JacobianMethod::kVariational;
-      MonodromyMatrix M =
-          CalcMonodromyMatrix(*legs[0]->map, *start, summary.period_sec, monodromy_options);
-      shared.simulations += M.num_simulations;
-      if (!M.succeeded) {
-        monodromy_options.method = JacobianMethod::kCentralDifferences;
-        M = CalcMonodromyMatrix(*legs[0]->map, *start, summary.period_sec, monodromy_options);
-        shared.simulations += M.num_simulations;
-      }
-      if (M.succeeded) {
-        summary.monodromy_matrix = M.matrix;
-        Eigen::MatrixXcd vectors;
-        const Eigen::VectorXcd values = SortedEigenvalues(M.matrix, &vectors);
-        Eigen::VectorXd f;
-        system.CalcTimeDerivatives(*start, &f);
-        int trivial = -1;
-        double best = -1.0;
-        for (int k = 0; k < values.size(); ++k) {
-          const double alignment =
-              std::abs(vectors.col(k).dot(f.cast<std::complex<double>>())) /
-              std::max(1e-300, vectors.col(k).norm() * f.norm());
-          const double score = alignment - 1e-3 * std::abs(values[k] - 1.0);
-          if (score > best) {
-            best = score;
-            trivial = k;
-            summary.trivial_multiplier_alignment = alignment;
-          }
-        }
-        summary.trivial_multiplier = values[trivial];
-        Eigen::VectorXcd rest(values.size() - 1);
-        for (int k = 0, j = 0; k < values.size(); ++k)
-          if (k != trivial) rest[j++] = values[k];
-        summary.floquet_multipliers = rest;
-      }
-    }
+    estimated = estimated && leg_jacobian.error_estimate >= 0.0;
+    J = leg_jacobian.jacobian * J;
+    if (estimated) J_coarse = leg_jacobian.coarse_jacobian * J_coarse;
   }
-  if (options.require_stable && !(summary.spectral_radius < 1.0 - options.stability_margin)) {
-    return finish(LimitCycleTermination::kUnstable,
+  if (estimated) {
+    summary.jacobian_error_estimate = (J - J_coarse).cwiseAbs().maxCoeff();
+    summary.multiplier_error_estimate =
+        MaxDistanceToNearest(SortedEigenvalues(J), SortedEigenvalues(J_coarse));
+  }
+  summary.return_map_jacobian = J;
+  summary.multipliers = SortedEigenvalues(J);
+  summary.spectral_radius = SpectralRadius(summary.multipliers);
+  summary.floquet_multipliers = summary.multipliers;
+  return std::nullopt;
+}
+
+// A smooth orbit's monodromy matrix over one period and its Floquet multipliers, with the
+// trivial one (along the flow) apart: the variational equations first, which on a smooth
+// orbit are the direct method and whose error does not grow with the matrix's entries as a
+// difference of two runs does; central differences if they fail. Without a monodromy matrix
+// the Floquet multipliers stay the return map's.
+void FloquetMultipliersOfSmoothOrbit(Search* s) {
+  LimitCycleSummary& summary = s->summary;
+  const Leg& leg = *s->legs[0];
+  std::unique_ptr<Context> start = leg.map->from_chart().MakeContext(*leg.template_context,
+                                                                     s->nodes[0]);
+  ReturnMapJacobianOptions monodromy_options = s->options.jacobian;
+  monodromy_options.method = JacobianMethod::kVariational;
+  MonodromyMatrix M = CalcMonodromyMatrix(*leg.map, *start, summary.period_sec, monodromy_options);
+  s->shared.simulations += M.num_simulations;
+  if (!M.succeeded) {
+    monodromy_options.method = JacobianMethod::kCentralDifferences;
+    M = CalcMonodromyMatrix(*leg.map, *start, summary.period_sec, monodromy_options);
+    s->shared.simulations += M.num_simulations;
+  }
+  if (!M.succeeded) return;
+  summary.monodromy_matrix = M.matrix;
+  Eigen::VectorXd f;
+  s->system.CalcTimeDerivatives(*start, &f);
+  const FloquetMultipliers floquet = SplitTrivialMultiplier(M.matrix, f);
+  summary.trivial_multiplier = floquet.trivial;
+  summary.trivial_multiplier_alignment = floquet.alignment;
+  summary.floquet_multipliers = floquet.nontrivial;
+}
+
+// A cycle was found: converged, or unstable when only stable cycles are asked for.
+Ending Verdict(const Search& s) {
+  const LimitCycleFinderOptions& options = s.options;
+  const LimitCycleSummary& summary = s.summary;
+  if (options.require_stable && !(summary.spectral_radius < 1.0 - options.stability_margin))
+    return Ending{LimitCycleTermination::kUnstable,
                   internal::StrCat("FindLimitCycle(): a cycle was found (|P(x) - x| = ",
                                    FormatNumber(summary.residual_norm),
                                    ") but it is unstable: spectral radius ",
                                    FormatNumber(summary.spectral_radius), " >= ",
                                    FormatNumber(1.0 - options.stability_margin),
-                                   " (LimitCycleFinderOptions::require_stable is set)."));
-  }
-  return finish(LimitCycleTermination::kConvergence,
+                                   " (LimitCycleFinderOptions::require_stable is set).")};
+  return Ending{LimitCycleTermination::kConvergence,
                 internal::StrCat("FindLimitCycle(): converged: |P(x) - x| = ",
                                  FormatNumber(summary.residual_norm), " <= ",
-                                 FormatNumber(options.residual_tolerance), "."));
+                                 FormatNumber(options.residual_tolerance), ".")};
+}
+
+// The search, step by step; the first step that ends it gives the summary's termination.
+LimitCycleSummary Find(const System& system, const Context& template_context,
+                       const LimitCycleFinderOptions& options,
+                       std::unique_ptr<Context>* cycle_context) {
+  QuietCeresLogging();
+  Search s(system, options);
+  std::string why;
+  if (!options.IsValid(&why)) return s.Finish({LimitCycleTermination::kInvalidOptions, why});
+  if (Outcome end = MakeLegs(&s, template_context)) return s.Finish(std::move(*end));
+  if (Outcome end = StartAtNodeZero(&s, template_context)) return s.Finish(std::move(*end));
+  if (Outcome end = StartTheOtherNodes(&s)) return s.Finish(std::move(*end));
+  if (Outcome end = SolveWithCeres(&s)) return s.Finish(std::move(*end));
+  if (Outcome end = RejectEquilibrium(&s)) return s.Finish(std::move(*end));
+  if (Outcome end = EvaluateCycle(&s, cycle_context)) return s.Finish(std::move(*end));
+  if (Outcome end = CheckWholeStateReturns(&s)) return s.Finish(std::move(*end));
+  if (options.compute_multipliers) {
+    if (Outcome end = ReturnMapMultipliers(&s)) return s.Finish(std::move(*end));
+    if (s.smooth && options.compute_monodromy && system.num_continuous_states() > 0)
+      FloquetMultipliersOfSmoothOrbit(&s);
+  }
+  return s.Finish(Verdict(s));
 }
 
 }  // namespace

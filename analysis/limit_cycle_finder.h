@@ -27,7 +27,7 @@
 /// fail); its eigenvalues
 /// are the Floquet multipliers, one of which is 1 (perturbations along the flow): that trivial
 /// multiplier is identified (the eigenvalue whose eigenvector is most nearly parallel to the
-/// vector field) and reported apart from the others.
+/// vector field; SplitTrivialMultiplier(), floquet.h) and reported apart from the others.
 ///
 /// Ceres reports a failed solve to glog's ERROR log; unless the application has initialized
 /// glog itself, FindLimitCycle() raises glog's minimum log level to FATAL once, so that those

@@ -3,11 +3,25 @@
 // layer is tested on its own (before and apart from the seeds' diagrams). Units: SI.
 
 #include <cmath>
+#include <string>
 
+#include "poincare/analysis/poincare_section.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/leaf_system.h"
 
 namespace poincare::test {
+
+// The section where continuous-state element `index` of the root crosses 0 in `direction`
+// (named `name`), with the one coordinate `coordinate`.
+inline PoincareSection StateZeroSection(const std::string& name, int index,
+                                        CrossingDirection direction,
+                                        const std::string& coordinate) {
+  return PoincareSection::AtFunction(name, direction,
+                                     [index](const Context& c) {
+                                       return c.CopyContinuousStateVector()[index];
+                                     })
+      .AddContinuousCoordinate(coordinate);
+}
 
 // Van der Pol: x' = y, y' = mu (1 - x^2) y - x, state (x, y), parameter "mu".
 class VanDerPol final : public LeafSystem {

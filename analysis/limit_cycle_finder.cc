@@ -295,14 +295,35 @@ void WrapPeriodic(const SectionChart& chart, Eigen::VectorXd* point) {
   }
 }
 
-// Ceres reports a failed solve (our failures are summaries) through glog's ERROR log. Unless
-// the application set glog up itself, its messages are kept off stderr.
-void QuietCeresLogging() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    if (!google::IsGoogleLoggingInitialized()) FLAGS_minloglevel = google::GLOG_FATAL;
-  });
-}
+// Ceres logs some failures of a solve (a residual or Jacobian that fails at the start, a
+// non-finite value) to glog's ERROR and WARNING logs whatever Solver::Options::logging_type
+// says; the finder reports them in its summary. While at least one solve runs, and unless the
+// application initialized glog itself, glog's minimum log level is FATAL; the last solve to
+// end restores the value it had before the first began. The count under a mutex makes
+// concurrent solves (a sweep's threads) save and restore the flag once, not each other's.
+class ScopedQuietCeresLogging {
+ public:
+  ScopedQuietCeresLogging() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (active_++ > 0) return;
+    changed_ = !google::IsGoogleLoggingInitialized();
+    if (!changed_) return;
+    saved_ = FLAGS_minloglevel;
+    FLAGS_minloglevel = google::GLOG_FATAL;
+  }
+  ~ScopedQuietCeresLogging() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (--active_ == 0 && changed_) FLAGS_minloglevel = saved_;
+  }
+  ScopedQuietCeresLogging(const ScopedQuietCeresLogging&) = delete;
+  ScopedQuietCeresLogging& operator=(const ScopedQuietCeresLogging&) = delete;
+
+ private:
+  static inline std::mutex mutex_;
+  static inline int active_ = 0;
+  static inline bool changed_ = false;
+  static inline decltype(FLAGS_minloglevel) saved_ = 0;
+};
 
 // How a step ended the search: the summary's termination and message.
 struct Ending {
@@ -532,14 +553,19 @@ Outcome SolveWithCeres(Search* s) {
   solver_options.function_tolerance = 1e-16;
   solver_options.gradient_tolerance = 0.0;
   solver_options.parameter_tolerance = options.step_tolerance;
-  solver_options.logging_type = ceres::SILENT;
+  // Ceres prints its per-iteration table only when it logs per iteration.
+  solver_options.logging_type =
+      options.print_progress ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = options.print_progress;
   solver_options.num_threads = 1;
   StopWhenConverged callback(options.residual_tolerance);
   solver_options.callbacks.push_back(&callback);
   ceres::Solver::Summary ceres_summary;
   if (summary.initial_residual_norm > options.residual_tolerance) {
-    ceres::Solve(solver_options, &problem, &ceres_summary);
+    {
+      const ScopedQuietCeresLogging quiet;
+      ceres::Solve(solver_options, &problem, &ceres_summary);
+    }
     summary.ceres_report = ceres_summary.FullReport();
     summary.num_iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
     summary.num_successful_iterations = std::max(0, ceres_summary.num_successful_steps - 1);
@@ -752,7 +778,6 @@ Ending Verdict(const Search& s) {
 LimitCycleSummary Find(const System& system, const Context& template_context,
                        const LimitCycleFinderOptions& options,
                        std::unique_ptr<Context>* cycle_context) {
-  QuietCeresLogging();
   Search s(system, options);
   std::string why;
   if (!options.IsValid(&why)) return s.Finish({LimitCycleTermination::kInvalidOptions, why});

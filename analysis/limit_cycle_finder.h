@@ -29,9 +29,17 @@
 /// multiplier is identified (the eigenvalue whose eigenvector is most nearly parallel to the
 /// vector field; SplitTrivialMultiplier(), floquet.h) and reported apart from the others.
 ///
-/// Ceres reports a failed solve to glog's ERROR log; unless the application has initialized
-/// glog itself, FindLimitCycle() raises glog's minimum log level to FATAL once, so that those
-/// messages do not reach stderr (the summary carries them).
+/// Logging. Ceres reports some failures of a solve (a Jacobian that fails at the start, a
+/// non-finite residual) to glog's ERROR and WARNING logs, whatever its own logging options;
+/// the summary carries them. Unless the application has initialized glog itself (then its
+/// settings are left alone and it sees those messages), glog's minimum log level
+/// (FLAGS_minloglevel) is FATAL while a Ceres solve runs, and is restored to the value it had
+/// when the solve ends, also if it ends by an exception. Concurrent calls (a sweep's threads)
+/// share one such scope: the level is raised when the first solve starts and restored when the
+/// last ends, so none restores it under another. While it is raised, glog messages of the
+/// application's other threads below FATAL are dropped too, and a change the application makes
+/// to FLAGS_minloglevel meanwhile is undone when the last solve ends. Nothing else of glog is
+/// touched. With print_progress, Ceres' table of iterations goes to stdout.
 ///
 /// Failures are Summary values, never exceptions (STYLE rule 8): invalid options, a section
 /// name that does not resolve, a start from which the orbit never returns to the section, a
@@ -173,7 +181,8 @@ struct LimitCycleFinderOptions {
   /// A converged but unstable cycle ends with kUnstable (converged = false) instead of
   /// kConvergence.
   bool require_stable = false;
-  /// Print Ceres' per-iteration progress to stdout.
+  /// Print Ceres' per-iteration progress (its table: iteration, cost, step, trust region) to
+  /// stdout.
   bool print_progress = false;
 
   /// True if the options are usable; otherwise says why in `why`.

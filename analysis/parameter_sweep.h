@@ -31,6 +31,7 @@
 #include <Eigen/Core>
 
 #include "poincare/analysis/limit_cycle_finder.h"
+#include "poincare/analysis/limit_cycle_json.h"
 #include "poincare/framework/json_writer.h"
 #include "poincare/framework/simulator.h"
 
@@ -126,14 +127,5 @@ struct ParameterSweepResult {
 /// failure is in its summary or message.
 ParameterSweepResult SweepParameters(const System& system, const Context& template_context,
                                      const ParameterSweepOptions& options);
-
-/// A multiplier as the JSON object {"re": ..., "im": ...} used by every report.
-JsonValue MultiplierToJson(const std::complex<double>& multiplier);
-
-/// The summary as a JSON object: converged, termination, message, period, fixed_point,
-/// coordinate_names, multipliers, spectral_radius, stable, iterations, simulations,
-/// residual_norm, jacobian, smooth, return_map_jacobian (rows), and for smooth orbits
-/// floquet_multipliers and trivial_multiplier.
-JsonValue LimitCycleSummaryToJson(const LimitCycleSummary& summary);
 
 }  // namespace poincare

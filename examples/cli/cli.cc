@@ -21,6 +21,7 @@
 
 #include "../gnuplot_runner.h"
 #include "poincare/studies/gait_check.h"
+#include "poincare/analysis/limit_cycle_json.h"
 #include "poincare/analysis/parameter_sweep.h"
 #include "poincare/analysis/system_paths.h"
 #include "poincare/framework/error.h"

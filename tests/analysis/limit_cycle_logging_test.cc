@@ -1,7 +1,6 @@
 // FindLimitCycle and glog: Ceres' messages stay off stderr while a solve runs, the
 // application's own glog setting is as it was when FindLimitCycle() returns (also after
 // concurrent calls), and print_progress prints Ceres' iterations to stdout.
-#include <cmath>
 #include <string>
 #include <thread>
 #include <vector>
@@ -11,49 +10,14 @@
 #include <gtest/gtest.h>
 
 #include "poincare/analysis/limit_cycle_finder.h"
-#include "poincare/framework/leaf_context.h"
-#include "poincare/framework/leaf_system.h"
+#include "ceres_failure.h"
 #include "test_systems.h"
 
 namespace poincare {
 namespace {
 
 using ::testing::HasSubstr;
-
-// A damped oscillator x' = v, v' = -x - 0.2 v whose vector field is not finite above x = 1.
-// From its top at x = 1 it decays, so the return map is defined there (P(1) = rho < 1), but
-// the central difference's run from 1 + h fails at once: the Jacobian fails at the start,
-// which Ceres 2.1 logs to glog's ERROR log ("Terminating: Residual and Jacobian evaluation
-// failed.") whatever its logging_type.
-class CliffOscillator final : public LeafSystem {
- public:
-  CliffOscillator() { DeclareContinuousState(Eigen::Vector2d(1.0, 0.0), {"x", "v"}); }
-
- private:
-  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
-    const double x = c.get_continuous_state()[0], v = c.get_continuous_state()[1];
-    (*xdot)[0] = x > 1.0 ? NAN : v;
-    (*xdot)[1] = -x - 0.2 * v;
-  }
-};
-
-LimitCycleFinderOptions CliffOptions() {
-  LimitCycleFinderOptions options;
-  // v = 0 crossed downwards: the top of each oscillation.
-  options.section = test::StateZeroSection("v=0", 1, CrossingDirection::kFalling, "x");
-  options.template_on_section = true;
-  options.max_return_time_sec = 20.0;
-  return options;
-}
-
-// The finder on the cliff: Ceres fails at the start, and the summary says so.
-void ExpectCeresFailsOnTheCliff() {
-  CliffOscillator cliff;
-  auto context = cliff.CreateDefaultContext();
-  const LimitCycleSummary summary = FindLimitCycle(cliff, *context, CliffOptions());
-  EXPECT_EQ(summary.termination_type, LimitCycleTermination::kNoConvergence);
-  EXPECT_THAT(summary.message, HasSubstr("Ceres failed: Residual and Jacobian evaluation failed."));
-}
+using test::ExpectCeresFailsOnTheCliff;
 
 // Restores the process's glog level after each test, whatever the test set it to.
 class LimitCycleLoggingTest : public ::testing::Test {

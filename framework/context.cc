@@ -65,7 +65,7 @@ void Context::ResolveLeafInputs() {
   for (LeafContext* leaf : leaves_) leaf->ResolveInputs();
 }
 
-const internal::DerivativePlan* Context::GetDerivativePlan() const {
+const internal::DerivativePlan* Context::MakeDerivativePlan() const {
   if (parent_ != nullptr || !root_->use_plan) return nullptr;
   if (root_->plan == nullptr) root_->plan = std::make_unique<internal::DerivativePlan>(*this);
   return root_->plan.get();

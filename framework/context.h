@@ -177,7 +177,10 @@ class Context {
   bool is_evaluation_plan_enabled() const { return root_->use_plan; }
   /// The flattened plan for all time derivatives of this root context (made on first use),
   /// or null if this is not a root or the plan is off.
-  const internal::DerivativePlan* GetDerivativePlan() const;
+  const internal::DerivativePlan* GetDerivativePlan() const {
+    if (parent_ == nullptr && root_->use_plan && root_->plan != nullptr) return root_->plan.get();
+    return MakeDerivativePlan();  // once per tree (or null: a subcontext, or the plan off)
+  }
 
   /// The leaf contexts under this context, in GetLeafSystems() order (a leaf: itself).
   int num_leaf_contexts() const { return static_cast<int>(leaves_.size()); }
@@ -257,6 +260,7 @@ class Context {
     root_->Bump(internal::kEpochContinuous);
   }
   [[noreturn]] void ThrowUnconnectedInput(int index) const;
+  const internal::DerivativePlan* MakeDerivativePlan() const;
   // Throws unless output `index` exists and holds vectors (`vector`) or abstract values
   // (EvalVectorOutput(), EvalAbstractOutput()).
   void CheckOutputKind(int index, bool vector) const;

@@ -54,7 +54,8 @@ void WriteTransverseHistory(const SemiQuadTransverseStudy& study, SemiQuadTransv
   const TransverseLinearization& lin = *study.linearization;
   SemiQuadTransverseLoop loop = MakeSemiQuadTransverseLoop(study, control);
   const TransverseCoefficients mid = lin.CalcCoefficientsInPhase(3, 0.5 * lin.phase_duration_sec(3));
-  loop.plant->SetState(loop.context.get(), 3, mid.q, 0.5 * mid.v);
+  loop.plant->SetState(loop.context.get(), models::SemiQuadWalkerMode::kPhase4, mid.q,
+                       0.5 * mid.v);
   Simulator simulator(*loop.diagram, std::move(loop.context),
                       {.integrator = {.relative_tolerance = 1e-10, .absolute_tolerance = 1e-10}});
   OutputFile out(path, "semiquad_transverse --plot");

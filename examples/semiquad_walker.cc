@@ -36,7 +36,7 @@ std::vector<WalkCase> MakeCases(int steps) {
                        bool dynamic) {
     WalkCase c{name, {}};
     c.options.walker = diagrams::MakeSemiQuadWalkerOptions(law, motors);
-    if (dynamic) c.options.walker.plant = diagrams::MakeSemiQuadDynamicDoubleSupportOptions();
+    if (dynamic) c.options.walker.plant = models::MakeSemiQuadDynamicDoubleSupportOptions();
     c.options.steps = steps;
     cases.push_back(std::move(c));
   };

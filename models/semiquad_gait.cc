@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace poincare::models {
 
@@ -42,6 +44,15 @@ void CalcSemiQuadGaitConfiguration(const SemiQuadGaitPhase& phase, double theta,
   CalcSemiQuadGaitConstraint(phase, theta, &phi);
   (*q)[0] = theta;
   q->tail<4>() = phi;
+}
+
+VirtualConstraint MakeSemiQuadPhaseConstraint(const SemiQuadGaitPhase& phase) {
+  std::vector<ConstraintCurve> curves;
+  for (int i = 0; i < 4; ++i) {
+    curves.push_back(ConstraintCurve::Linear(phase.theta_begin_rad, phase.theta_end_rad,
+                                             phase.phi_begin_rad[i], phase.phi_end_rad[i]));
+  }
+  return VirtualConstraint::MakeWithThetaCoordinate(5, 0, std::move(curves));
 }
 
 }  // namespace poincare::models

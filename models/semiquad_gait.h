@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 
 #include "poincare/models/semiquad_model.h"
+#include "poincare/systems/virtual_constraint.h"
 
 namespace poincare::models {
 
@@ -72,5 +73,9 @@ void CalcSemiQuadGaitConstraintSecondDerivative(const SemiQuadGaitPhase& phase,
 /// The configuration on the constraint, q = (theta, phi(theta)).
 void CalcSemiQuadGaitConfiguration(const SemiQuadGaitPhase& phase, double theta,
                                    SemiQuadVector* q);
+
+/// The phase's constraint as a VirtualConstraint (theta = q1; q2..q5 on the phase's lines,
+/// extended linearly), the form the controllers and the reduced dynamics take.
+VirtualConstraint MakeSemiQuadPhaseConstraint(const SemiQuadGaitPhase& phase);
 
 }  // namespace poincare::models

@@ -4,6 +4,9 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "poincare/systems/multibody_manipulator.h"
 
 namespace poincare::models {
 namespace {
@@ -198,6 +201,41 @@ void CalcSemiQuadVelocityRelabelling(const SemiQuadVector& v_minus, SemiQuadVect
   Eigen::Matrix<double, 5, 5> F;
   CalcSemiQuadRelabellingMatrix(&F);
   *v_plus = F * v_minus;
+}
+
+void CalcSemiQuadSwingFootKinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                     const Eigen::Ref<const Eigen::VectorXd>& v,
+                                     Eigen::Vector2d* p, Eigen::Matrix<double, 2, 5>* J,
+                                     Eigen::Vector2d* Jdot_v) {
+  // p = sum_j l_j (cos a_j, sin a_j), a_j = q1 + ... + qj; dp/dq_i = sum_{j >= i} l_j
+  // (-sin a_j, cos a_j); J' v = -sum_j l_j (cos a_j, sin a_j) (a_j')^2.
+  double a = 0.0, a_dot = 0.0;
+  Eigen::Matrix<double, 2, 5> dp_da;  // column j: l_j (-sin a_j, cos a_j)
+  Eigen::Vector2d pos = Eigen::Vector2d::Zero(), jdv = Eigen::Vector2d::Zero();
+  for (int j = 0; j < 5; ++j) {
+    a += q[j];
+    a_dot += v[j];
+    const double l = kSemiQuadTable31[j].length_m;
+    const Eigen::Vector2d r(l * std::cos(a), l * std::sin(a));
+    pos += r;
+    jdv -= r * a_dot * a_dot;
+    dp_da.col(j) << -r.y(), r.x();
+  }
+  if (p != nullptr) *p = pos;
+  if (Jdot_v != nullptr) *Jdot_v = jdv;
+  if (J != nullptr) {
+    for (int i = 0; i < 5; ++i) J->col(i) = dp_da.rightCols(5 - i).rowwise().sum();
+  }
+}
+
+ManipulatorDynamics MakeSemiQuadDynamics(const MultibodyModel& model) {
+  const std::vector<std::string> actuated(kSemiQuadActuatedJoints.begin(),
+                                          kSemiQuadActuatedJoints.end());
+  return MakeMultibodyManipulatorDynamics(model, actuated);
+}
+
+ManipulatorDynamics MakeSemiQuadDynamics(const SemiQuadOptions& options) {
+  return MakeSemiQuadDynamics(MultibodyModel(MakeSemiQuadDescription(options)));
 }
 
 }  // namespace poincare::models

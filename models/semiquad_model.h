@@ -45,6 +45,7 @@
 
 #include <Eigen/Core>
 
+#include "poincare/systems/manipulator_dynamics.h"
 #include "poincare/systems/multibody/multibody_description.h"
 #include "poincare/systems/multibody/multibody_model.h"
 
@@ -169,6 +170,22 @@ void CalcSemiQuadJointPositions(const SemiQuadVector& q, Eigen::Matrix<double, 2
 
 /// The height of the swing foot above the ground [m], the switching function of (3.4).
 double CalcSemiQuadSwingFootHeight(const SemiQuadVector& q);
+
+/// The swing (rear) foot in closed form: its position p(q) (x, z) [m], the Jacobian
+/// J = dp/dq (2 x 5) and J'(q, v) v (2) [m/s^2]. Any output may be null.
+void CalcSemiQuadSwingFootKinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                     const Eigen::Ref<const Eigen::VectorXd>& v,
+                                     Eigen::Vector2d* p, Eigen::Matrix<double, 2, 5>* J,
+                                     Eigen::Vector2d* Jdot_v);
+
+/// M(q), C(q, v) v, G(q), B and the stance-foot reaction of the SemiQuad `model` (a
+/// MultibodyModel of MakeSemiQuadDescription()) as ManipulatorDynamics, B for
+/// kSemiQuadActuatedJoints: MakeMultibodyManipulatorDynamics() (thread-safe, pooled
+/// workspaces). Every SemiQuad dynamics without a context is this one (the walker plant's
+/// manipulator_dynamics(), the gait check, the transverse study).
+ManipulatorDynamics MakeSemiQuadDynamics(const MultibodyModel& model);
+/// The same for a model made from `options`.
+ManipulatorDynamics MakeSemiQuadDynamics(const SemiQuadOptions& options = {});
 
 /// The two impacts whose relabellings (3.5) differ in their constant term.
 enum class SemiQuadImpact {

@@ -60,6 +60,15 @@ inline constexpr std::array<SemiQuadMotorSlot, 4> kSemiQuadMotorSlots = {{
 /// The preset of a motor kind.
 DcMotorParams MakeSemiQuadMotorParams(SemiQuadMotorKind kind);
 
+/// Where the joint-torque limits of the DC motors come from (SemiQuadWalkerOptions::motors).
+enum class SemiQuadMotorTorqueLimit {
+  /// No limit: Table 3.4's "Torque" read as a rated torque, not a bound (the gait needs
+  /// 20 N m at the stance knee and 36 N m at the stance hip; docs/semiquad_gait.md).
+  kNone,
+  /// n T_max of Table 3.4 (4.3 N m knee, 5.7 N m haunch): the robot cannot hold the gait.
+  kTable34,
+};
+
 /// Adds each motor's n^2 J_m at its joint (q2..q5) with
 /// SimbodyPlant::AddReflectedRotorInertia(): for a SemiQuad model whose link inertias do not
 /// already contain the rotors (see DcMotor's class comment; not for Table 3.1 used as is).

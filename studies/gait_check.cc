@@ -7,8 +7,6 @@
 
 #include <Eigen/Dense>
 
-#include "poincare/systems/multibody_manipulator.h"
-#include "poincare/diagrams/semiquad_walker.h"
 #include "poincare/framework/error.h"
 
 namespace poincare {
@@ -16,12 +14,6 @@ namespace {
 
 using models::SemiQuadGaitPhase;
 using models::SemiQuadVector;
-
-std::vector<std::string> ActuatedJoints() {
-  std::vector<std::string> names;
-  for (const char* name : models::kSemiQuadActuatedJoints) names.emplace_back(name);
-  return names;
-}
 
 SemiQuadVector ToSemiQuadVector(const Eigen::VectorXd& x) {
   SemiQuadVector v;
@@ -89,12 +81,12 @@ std::string DescribeSemiQuadInertiaReading(const models::SemiQuadOptions& option
 }
 
 VirtualConstraint MakeSemiQuadGaitConstraint(const SemiQuadGaitPhase& phase) {
-  return diagrams::MakeSemiQuadPhaseConstraint(phase);
+  return models::MakeSemiQuadPhaseConstraint(phase);
 }
 
 ReducedDynamics MakeSemiQuadReducedDynamics(const MultibodyModel& model,
                                             const SemiQuadGaitPhase& phase) {
-  return ReducedDynamics(MakeMultibodyManipulatorDynamics(model, ActuatedJoints()),
+  return ReducedDynamics(models::MakeSemiQuadDynamics(model),
                          MakeSemiQuadGaitConstraint(phase));
 }
 

@@ -6,19 +6,14 @@
 
 #include <Eigen/Dense>
 
-#include "poincare/systems/multibody_manipulator.h"
 #include "poincare/analysis/reduced_dynamics.h"
 #include "poincare/framework/diagram_builder.h"
 #include "poincare/framework/error.h"
 #include "poincare/framework/simulator.h"
-#include "poincare/framework/leaf_context.h"
 #include "poincare/models/semiquad_gait.h"
-#include "poincare/systems/context_lookup.h"
 
 namespace poincare {
 namespace {
-
-constexpr int kModeGroup = 0;
 
 models::SemiQuadVector ToSemiQuad(const Eigen::VectorXd& x) { return x.head(5); }
 
@@ -56,13 +51,6 @@ ReducedTrajectory RunPhase(const ManipulatorDynamics& dynamics, const VirtualCon
 }
 
 }  // namespace
-
-ManipulatorDynamics MakeSemiQuadDynamics(const models::SemiQuadOptions& options) {
-  std::vector<std::string> actuated;
-  for (const char* name : models::kSemiQuadActuatedJoints) actuated.emplace_back(name);
-  return MakeMultibodyManipulatorDynamics(MultibodyModel(models::MakeSemiQuadDescription(options)),
-                                          actuated);
-}
 
 SemiQuadTransverseGait MakeSemiQuadTransverseGait(const ManipulatorDynamics& dynamics) {
   SemiQuadTransverseGait gait;
@@ -152,76 +140,6 @@ std::vector<TransversePhase> MakeSemiQuadTransversePhases(const ManipulatorDynam
   return phases;
 }
 
-SemiQuadTransversePlant::SemiQuadTransversePlant(ManipulatorDynamics dynamics,
-                                                 SemiQuadTransverseGait gait)
-    : dynamics_(std::move(dynamics)), gait_(std::move(gait)) {
-  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(10);
-  gait_.constraints[0].CalcConfiguration(gait_.theta_start[0], &x0, nullptr, nullptr);
-  x0.conservativeResize(10);
-  x0.tail(5).setZero();
-  DeclareContinuousState(x0, {"q1", "q2", "q3", "q4", "q5", "v1", "v2", "v3", "v4", "v5"});
-  DeclareDiscreteState(Eigen::VectorXd::Zero(1));
-  DeclareVectorInputPort("torque", 4, {"tau2", "tau3", "tau4", "tau5"});
-  DeclareVectorOutputPort(
-      "state", 10,
-      [](const LeafContext& context, Eigen::VectorXd* x) { *x = context.get_continuous_state(); },
-      Prerequisites::Of({Source::kContinuousState}));
-  DeclareVectorOutputPort(
-      "mode", 1,
-      [](const LeafContext& context, Eigen::VectorXd* m) {
-        *m = context.get_discrete_state(kModeGroup);
-      },
-      Prerequisites::Of({Source::kDiscreteState}));
-  const char* names[4] = {"phase1_to_phase2", "phase2_to_phase3", "phase3_to_phase4",
-                          "phase4_to_phase1"};
-  for (int j = 0; j < 4; ++j) {
-    const CrossingDirection direction =
-        j == 2 ? CrossingDirection::kRising : CrossingDirection::kFalling;
-    DeclareGuard(
-        names[j], direction,
-        [j, direction](const LeafContext& context) {
-          const int mode = static_cast<int>(context.get_discrete_state(kModeGroup)[0]);
-          if (mode != j) return direction == CrossingDirection::kRising ? -1.0 : 1.0;
-          const auto& x = context.get_continuous_state();
-          return CalcSemiQuadTransverseSwitch(j, x.head(5), x.tail(5));
-        },
-        [this, j](LeafContext* context) {
-          const Eigen::VectorXd x = context->get_continuous_state();
-          Eigen::VectorXd q, v, x_plus(10);
-          CalcSemiQuadTransverseReset(gait_, j, x.head(5), x.tail(5), &q, &v);
-          x_plus << q, v;
-          context->SetContinuousState(x_plus);
-          context->SetDiscreteState(kModeGroup, Eigen::VectorXd::Constant(1, (j + 1) % 4));
-        });
-  }
-}
-
-void SemiQuadTransversePlant::SetState(Context* context, int mode, const Eigen::VectorXd& q,
-                                       const Eigen::VectorXd& v) const {
-  const char* fn = "SemiQuadTransversePlant::SetState()";
-  POINCARE_THROW_UNLESS(q.size() == 5 && v.size() == 5 && mode >= 0 && mode < 4, fn,
-                        ": q has dim ", q.size(), ", v dim ", v.size(), ", mode ", mode,
-                        "; expected 5, 5 and 0..3.");
-  LeafContext& leaf = internal::FindMutableLeafContext(*this, context, fn);
-  Eigen::VectorXd x(10);
-  x << q, v;
-  leaf.SetContinuousState(x);
-  leaf.SetDiscreteState(kModeGroup, Eigen::VectorXd::Constant(1, mode));
-}
-
-void SemiQuadTransversePlant::DoCalcTimeDerivatives(const LeafContext& context,
-                                                    DerivativeOutput* derivatives) const {
-  const auto& x = context.get_continuous_state();
-  const Eigen::VectorXd& u = get_input_port(0).Eval(context);
-  Eigen::MatrixXd M;
-  Eigen::VectorXd Cv, G;
-  dynamics_.calc_mass_matrix(x.head(5), &M);
-  dynamics_.calc_bias_term(x.head(5), x.tail(5), &Cv);
-  dynamics_.calc_gravity_term(x.head(5), &G);
-  derivatives->head(5) = x.tail(5);
-  derivatives->tail(5) = M.ldlt().solve(dynamics_.actuation_matrix * u - Cv - G);
-}
-
 TransverseGainFunction SemiQuadTransverseStudy::MakeGain(SemiQuadTransverseControl control) const {
   if (control == SemiQuadTransverseControl::kTransverseLqr) return riccati->MakeGainFunction();
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(4, 9);
@@ -234,7 +152,7 @@ std::unique_ptr<SemiQuadTransverseStudy> MakeSemiQuadTransverseStudy(
     const SemiQuadTransverseStudyOptions& options) {
   auto study = std::make_unique<SemiQuadTransverseStudy>();
   study->options = options;
-  study->dynamics = MakeSemiQuadDynamics(options.model);
+  study->dynamics = models::MakeSemiQuadDynamics(options.model);
   study->gait = MakeSemiQuadTransverseGait(study->dynamics);
   TransverseLinearizationOptions lin_options;
   lin_options.samples_per_phase = options.samples_per_phase;
@@ -257,20 +175,29 @@ SemiQuadTransverseLoop MakeSemiQuadTransverseLoop(const SemiQuadTransverseStudy&
                                                   SemiQuadTransverseControl control) {
   SemiQuadTransverseLoop loop;
   DiagramBuilder builder;
+  models::SemiQuadWalkerPlantOptions plant;
+  plant.double_support = models::SemiQuadDoubleSupport::kJump;
+  plant.double_support_displacement = study.gait.double_support_displacement;
+  plant.landing = models::SemiQuadLandingVelocity::kStop;
   loop.plant = builder.AddNamedSystem(
-      "plant", std::make_unique<SemiQuadTransversePlant>(study.dynamics, study.gait));
+      "plant", std::make_unique<models::SemiQuadWalkerPlant>(study.options.model, plant));
   loop.controller = builder.AddNamedSystem(
       "controller", std::make_unique<TransverseFeedbackController>(
                         study.dynamics,
                         MakeTransverseFeedbackSchedule(*study.linearization,
                                                        study.MakeGain(control))));
-  builder.Connect(loop.plant->GetOutputPort("state"), loop.controller->state_input_port());
-  builder.Connect(loop.plant->GetOutputPort("mode"), loop.controller->phase_input_port());
-  builder.Connect(loop.controller->torque_output_port(), loop.plant->get_input_port(0));
+  builder.Connect(loop.plant->state_output_port(), loop.controller->state_input_port());
+  builder.Connect(loop.plant->mode_output_port(), loop.controller->phase_input_port());
+  builder.Connect(loop.controller->torque_output_port(), loop.plant->torque_input_port());
   loop.diagram = builder.Build(control == SemiQuadTransverseControl::kTransverseLqr
                                    ? "semiquad_transverse_lqr"
                                    : "semiquad_pd_on_y");
   loop.context = loop.diagram->CreateDefaultContext();
+  Eigen::VectorXd q_start;  // the orbit's start: phase 1 from rest
+  study.gait.constraints[0].CalcConfiguration(study.gait.theta_start[0], &q_start, nullptr,
+                                              nullptr);
+  loop.plant->SetState(loop.context.get(), models::SemiQuadWalkerMode::kPhase1, q_start,
+                       Eigen::VectorXd::Zero(5));
   loop.finder.section = PoincareSection::AtGuard("plant/phase4_to_phase1");
   for (int i = 0; i < 5; ++i) loop.finder.section.AddContinuousCoordinate(i);  // q1..q5
   loop.finder.template_on_section = false;
@@ -297,7 +224,8 @@ TransversePredictionCheck CheckSemiQuadLinearPrediction(const SemiQuadTransverse
       jumps.push_back(t0 + lin.phase_start_time_sec(j) + lin.phase_duration_sec(j));
     }
   }
-  loop.plant->SetState(loop.context.get(), 0, x0.head(5), x0.tail(5));
+  loop.plant->SetState(loop.context.get(), models::SemiQuadWalkerMode::kPhase1, x0.head(5),
+                       x0.tail(5));
   Simulator simulator(*loop.diagram, std::move(loop.context),
                       {.integrator = {.relative_tolerance = 1e-10, .absolute_tolerance = 1e-10}});
   double worst = 0.0;
@@ -334,7 +262,8 @@ SemiQuadPushResponse SimulateSemiQuadPush(const SemiQuadTransverseStudy& study,
   const TransverseLinearization& lin = *study.linearization;
   SemiQuadTransverseLoop loop = MakeSemiQuadTransverseLoop(study, control);
   const TransverseCoefficients mid = lin.CalcCoefficientsInPhase(3, 0.5 * lin.phase_duration_sec(3));
-  loop.plant->SetState(loop.context.get(), 3, mid.q, velocity_scale * mid.v);
+  loop.plant->SetState(loop.context.get(), models::SemiQuadWalkerMode::kPhase4, mid.q,
+                       velocity_scale * mid.v);
   Eigen::VectorXd q_star;
   study.gait.constraints[0].CalcConfiguration(study.gait.theta_start[0], &q_star, nullptr, nullptr);
   Simulator simulator(*loop.diagram, std::move(loop.context),

@@ -3,13 +3,14 @@
 /// The SemiQuad's Appendix B gait as a hybrid periodic orbit for transverse linearization and
 /// periodic LQR (docs/transverse_linearization.md, section 5), and its closed loops.
 ///
-/// Why not the walker's orbit as it is. diagrams/semiquad_walker.h ends the phase-2 landing
-/// with a double support that puts the state exactly at the phase-3 start at rest, whatever
-/// the landing was. Its step-to-step map is then constant: every multiplier is zero for any
-/// controller that keeps the robot on its feet, so orbital stabilization has nothing to act
-/// on. The orbit used here keeps everything else of the gait and makes the double support a
-/// jump that moves the joints by the nominal reconfiguration (a fixed displacement) instead
-/// of to a fixed pose, so landing errors propagate to the next step:
+/// Why not the walker's orbit as it is. The walker's kinematic double support
+/// (models/semiquad_walker_plant.h) ends the phase-2 landing in a motion that puts the state
+/// exactly at the phase-3 start at rest, whatever the landing was. Its step-to-step map is
+/// then constant: every multiplier is zero for any controller that keeps the robot on its
+/// feet, so orbital stabilization has nothing to act on. The orbit used here keeps
+/// everything else of the gait and makes the double support a jump that moves the joints by
+/// the nominal reconfiguration (a fixed displacement) instead of to a fixed pose, so landing
+/// errors propagate to the next step:
 ///
 ///  - phase 3 starts from rest at theta = 0.35 under the Appendix B line (B.7)-(B.9) and
 ///    ends at rest, theta' = 0 (Gamma^(3.4));
@@ -28,8 +29,12 @@
 /// Each half step starts from rest, as in the thesis; a perturbed landing pose gives a
 /// perturbed next half step.
 ///
-/// Mode k of SemiQuadTransversePlant is gait phase k + 1 (as SemiQuadWalkerMode numbers them);
-/// the linearization's phase k is the same phase.
+/// The closed loops simulate the walker's plant, models::SemiQuadWalkerPlant, with this double
+/// support (SemiQuadDoubleSupport::kJump, the displacement Delta, SemiQuadLandingVelocity::kStop):
+/// the same modes, switching surfaces and forward dynamics as the walker. Its mode k is gait
+/// phase k + 1 (SemiQuadWalkerMode); the linearization's phase k is the same phase, and
+/// CalcSemiQuadTransverseSwitch() and CalcSemiQuadTransverseReset() are the plant's guards
+/// and resets as functions of (q, v), the form TransverseLinearization takes.
 ///
 /// Units: SI (rad, rad/s, s, N m).
 
@@ -43,8 +48,8 @@
 #include "poincare/analysis/periodic_riccati.h"
 #include "poincare/analysis/transverse_linearization.h"
 #include "poincare/framework/diagram.h"
-#include "poincare/framework/leaf_system.h"
 #include "poincare/models/semiquad_model.h"
+#include "poincare/models/semiquad_walker_plant.h"
 #include "poincare/systems/manipulator_dynamics.h"
 #include "poincare/systems/transverse_feedback_controller.h"
 #include "poincare/systems/virtual_constraint.h"
@@ -69,9 +74,6 @@ struct SemiQuadTransverseGait {
 /// @throws std::exception if a phase does not reach its switching surface.
 SemiQuadTransverseGait MakeSemiQuadTransverseGait(const ManipulatorDynamics& dynamics);
 
-/// M, C v, G, B of the SemiQuad single-support model with these options (thread-safe).
-ManipulatorDynamics MakeSemiQuadDynamics(const models::SemiQuadOptions& options = {});
-
 /// The guard of gait phase `phase` (0..3) as a function of (q, v): theta' for phases 1 and 3
 /// (falling and rising), the swing-foot height (3.4) for phases 2 and 4 (falling).
 double CalcSemiQuadTransverseSwitch(int phase, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
@@ -83,44 +85,6 @@ void CalcSemiQuadTransverseReset(const SemiQuadTransverseGait& gait, int phase,
 /// The four phases for TransverseLinearization (phase 0 = gait phase 1 from rest).
 std::vector<TransversePhase> MakeSemiQuadTransversePhases(const ManipulatorDynamics& dynamics,
                                                           const SemiQuadTransverseGait& gait);
-
-/// The SemiQuad pinned at its stance foot with the orbit's four modes and jumps.
-///
-/// @system
-/// name: SemiQuadTransversePlant
-/// input_ports:
-/// - torque
-/// output_ports:
-/// - state
-/// - mode
-/// @endsystem
-///
-/// - Ports: `torque` (4: tau2..tau5 [N m]); `state` = (q, v) (10); `mode` (1): gait phase
-///   minus one, as a double.
-/// - State: continuous (q1..q5, v1..v5); discrete group 0 = the mode.
-/// - Dynamics: M v' + C v + G = B tau in every mode.
-/// - Guards (each active in its mode only): "phase1_to_phase2" (theta' falls through 0),
-///   "phase2_to_phase3" (foot height falls through 0; relabel (3.5), stop, Delta),
-///   "phase3_to_phase4" (theta' rises through 0), "phase4_to_phase1" (foot height falls
-///   through 0; relabel (3.6), stop).
-class SemiQuadTransversePlant final : public LeafSystem {
- public:
-  SemiQuadTransversePlant(ManipulatorDynamics dynamics, SemiQuadTransverseGait gait);
-  SemiQuadTransversePlant(const SemiQuadTransversePlant&) = delete;
-  SemiQuadTransversePlant& operator=(const SemiQuadTransversePlant&) = delete;
-
-  const ManipulatorDynamics& manipulator_dynamics() const { return dynamics_; }
-  const SemiQuadTransverseGait& gait() const { return gait_; }
-  /// Sets (q, v) and the mode (0..3) in `context` (the plant's or a diagram's).
-  void SetState(Context* context, int mode, const Eigen::VectorXd& q,
-                const Eigen::VectorXd& v) const;
-
- private:
-  void DoCalcTimeDerivatives(const LeafContext& context, DerivativeOutput* derivatives) const final;
-
-  ManipulatorDynamics dynamics_;
-  SemiQuadTransverseGait gait_;
-};
 
 /// Which feedback closes the loop (both through u = N^-1 (v - R)).
 enum class SemiQuadTransverseControl {
@@ -146,6 +110,7 @@ struct SemiQuadTransverseStudyOptions {
 
 /// The orbit, its linearization and the periodic Riccati solution.
 struct SemiQuadTransverseStudy {
+  /// models::MakeSemiQuadDynamics(options.model).
   ManipulatorDynamics dynamics;
   SemiQuadTransverseGait gait;
   std::unique_ptr<TransverseLinearization> linearization;
@@ -165,10 +130,11 @@ std::unique_ptr<SemiQuadTransverseStudy> MakeSemiQuadTransverseStudy(
 
 /// The closed loop: plant -> controller (state, mode) -> plant, with a context at the start of
 /// the orbit (phase 1 from rest) and the limit-cycle finder's options (section: after the
-/// landing that ends phase 4, coordinates q1..q5; the velocities are zero there).
+/// landing that ends phase 4, coordinates q1..q5; the velocities are zero there). The plant
+/// is the walker's with the orbit's double support as a jump (file comment).
 struct SemiQuadTransverseLoop {
   std::unique_ptr<Diagram> diagram;
-  SemiQuadTransversePlant* plant = nullptr;
+  models::SemiQuadWalkerPlant* plant = nullptr;
   TransverseFeedbackController* controller = nullptr;
   std::unique_ptr<Context> context;
   LimitCycleFinderOptions finder;

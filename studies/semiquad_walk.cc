@@ -13,15 +13,15 @@
 
 namespace poincare {
 
-using diagrams::CalcSemiQuadSwingFootKinematics;
-using diagrams::SemiQuadDoubleSupport;
-using diagrams::SemiQuadLandingVelocity;
-using diagrams::SemiQuadRearContact;
-using diagrams::SemiQuadNominalPhase;
+using models::CalcSemiQuadSwingFootKinematics;
+using models::SemiQuadDoubleSupport;
+using models::SemiQuadLandingVelocity;
+using models::SemiQuadRearContact;
+using models::SemiQuadNominalPhase;
 using diagrams::SemiQuadWalker;
-using diagrams::SemiQuadWalkerMode;
+using models::SemiQuadWalkerMode;
 using diagrams::SemiQuadWalkerOptions;
-using diagrams::SemiQuadWalkerPlant;
+using models::SemiQuadWalkerPlant;
 
 namespace {
 

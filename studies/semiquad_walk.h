@@ -36,7 +36,7 @@ namespace poincare {
 /// foot contact (3.4), phase 1 from rest at 2.7900 (B.1) to rest, phase 2 from there to the
 /// foot contact; the readings of docs/semiquad_gait.md. Sampled every `sample_period_sec` [s].
 /// @throws std::exception if a phase does not end as designed within 5 s.
-std::vector<diagrams::SemiQuadNominalPhase> MakeSemiQuadNominalPhases(
+std::vector<models::SemiQuadNominalPhase> MakeSemiQuadNominalPhases(
     const MultibodyModel& model, double sample_period_sec = 1e-3,
     double phase3_start_theta = 0.35);
 

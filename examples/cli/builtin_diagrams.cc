@@ -610,7 +610,7 @@ class SemiQuadWalkerModel final : public ModelBase {
     diagrams::SemiQuadWalkerOptions o = diagrams::MakeSemiQuadWalkerOptions(law_, motors_);
     const bool dynamic = v.at("double_support") != 0.0;
     const double duration = v.at("ds_duration");
-    if (dynamic) o.plant = diagrams::MakeSemiQuadDynamicDoubleSupportOptions();
+    if (dynamic) o.plant = models::MakeSemiQuadDynamicDoubleSupportOptions();
     if (duration > 0.0) o.plant.double_support_duration_sec = duration;
     AddSemiQuadNominalPhases(&o);
     walker_ = std::make_unique<diagrams::SemiQuadWalker>(o);
@@ -657,7 +657,7 @@ class SemiQuadWalkerModel final : public ModelBase {
  private:
   std::string CycleNote(const LimitCycleSummary& s) const {
     std::string note;
-    if (walker_->options().plant.double_support == diagrams::SemiQuadDoubleSupport::kKinematic)
+    if (walker_->options().plant.double_support == models::SemiQuadDoubleSupport::kKinematic)
       note = "the kinematic double support puts the robot at the phase-3 start at rest every "
              "step (and the controller restarts at each switch), so the step-to-step map is "
              "constant: its multipliers are the simulation's noise over the difference step "

@@ -1,5 +1,5 @@
 // SemiQuadWalker (diagrams/semiquad_walker.h): the SemiQuad walking the Appendix B gait in
-// closed loop. With computed torque started on the constraint the phase boundaries are
+// closed loop (the plant alone: tests/models/semiquad_walker_plant_test.cc). With computed torque started on the constraint the phase boundaries are
 // those of the reduced dynamics (docs/semiquad_gait.md: 0.237408, 0.838108, 2.936812 from
 // the relabelled landing); with the thesis's PID (Appendix A.3) the robot completes the
 // step in the designed order with the stance foot loaded; the double support resets the
@@ -16,9 +16,15 @@
 
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/simulator.h"
+#include "poincare/models/semiquad_gait.h"
 
 namespace poincare::diagrams {
 namespace {
+
+using models::MakeSemiQuadDynamicDoubleSupportOptions;
+using models::MakeSemiQuadPhaseConstraint;
+using models::SemiQuadWalkerMode;
+using models::SemiQuadWalkerPlant;
 
 SimulatorOptions TightOptions() {
   SimulatorOptions options;
@@ -119,32 +125,6 @@ TEST(SemiQuadWalkerTest, ThesisPidOnYIsUnstableBecauseTheDecouplingMatrixIsNotPo
   EXPECT_GT(y.head(4).cwiseAbs().maxCoeff(), 1.0);  // [rad]; measured about 9
 }
 
-TEST(SemiQuadWalkerTest, DoubleSupportPathKeepsTheRearFootOnItsLine) {
-  const SemiQuadWalkerPlant plant(SemiQuadWalkerOptions{}.model);
-  // The phase-2 landing, relabelled (docs/semiquad_model.md): (0.5711, 1.3705, 1.3, 2.2, 0.4).
-  models::SemiQuadVector q_minus, q_plus;
-  Eigen::VectorXd q2;
-  MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(2)).CalcConfiguration(2.7, &q2, nullptr, nullptr);
-  for (int i = 0; i < 5; ++i) q_minus[i] = q2[i];
-  models::CalcSemiQuadRelabelling(q_minus, models::SemiQuadImpact::kPhase2To3, &q_plus);
-  const Eigen::VectorXd start = q_plus;
-  Eigen::VectorXd q;
-  plant.CalcDoubleSupportPath(start, 0.0, &q, nullptr);
-  EXPECT_LT((q - start).cwiseAbs().maxCoeff(), 1e-12);
-  plant.CalcDoubleSupportPath(start, 0.5, &q, nullptr);  // the default duration
-  Eigen::VectorXd q3;
-  MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(3)).CalcConfiguration(0.35, &q3, nullptr, nullptr);
-  EXPECT_LT((q - q3).cwiseAbs().maxCoeff(), 1e-12);
-  // In between the rear foot stays within the 2.8 mm between its two end heights.
-  for (double t = 0.05; t < 0.5; t += 0.05) {
-    plant.CalcDoubleSupportPath(start, t, &q, nullptr);
-    models::SemiQuadVector qs;
-    for (int i = 0; i < 5; ++i) qs[i] = q[i];
-    const double h = models::CalcSemiQuadSwingFootHeight(qs);
-    EXPECT_GE(h, -1e-12) << t;
-    EXPECT_LE(h, 0.0028) << t;
-  }
-}
 
 
 // The relabelled phase-2 landing pose (0.5711, 1.3705, 1.3, 2.2, 0.4).
@@ -155,44 +135,6 @@ Eigen::VectorXd NominalLandingPose() {
   for (int i = 0; i < 5; ++i) q_minus[i] = q2[i];
   models::CalcSemiQuadRelabelling(q_minus, models::SemiQuadImpact::kPhase2To3, &q_plus);
   return q_plus;
-}
-
-TEST(SemiQuadWalkerTest, Phase3GroundThetaPutsTheRearFootOnTheGroundWhereItLanded) {
-  const double theta = CalcSemiQuadPhase3GroundTheta();
-  EXPECT_NEAR(theta, 0.352748, 1e-6);  // the printed start 0.35 has the foot 2.76 mm up
-  Eigen::VectorXd q;
-  MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(3)).CalcConfiguration(theta, &q, nullptr, nullptr);
-  Eigen::Vector2d foot, landed;
-  CalcSemiQuadSwingFootKinematics(q, Eigen::VectorXd::Zero(5), &foot, nullptr, nullptr);
-  CalcSemiQuadSwingFootKinematics(NominalLandingPose(), Eigen::VectorXd::Zero(5), &landed, nullptr,
-                                  nullptr);
-  EXPECT_NEAR(foot.y(), 0.0, 1e-12);
-  EXPECT_NEAR(foot.x(), landed.x(), 1e-4);  // [m]; measured 0.07 mm apart
-  const SemiQuadWalkerPlant dynamic(SemiQuadWalkerOptions{}.model,
-                                    MakeSemiQuadDynamicDoubleSupportOptions());
-  EXPECT_DOUBLE_EQ(dynamic.phase3_start_theta(), theta);
-  const SemiQuadWalkerPlant kinematic(SemiQuadWalkerOptions{}.model);
-  EXPECT_DOUBLE_EQ(kinematic.phase3_start_theta(), 0.35);
-}
-
-TEST(SemiQuadWalkerTest, DoubleSupportAffineMapIsTheDynamicsForEveryTorque) {
-  const SemiQuadWalkerPlant plant(SemiQuadWalkerOptions{}.model);
-  const Eigen::VectorXd q = NominalLandingPose();
-  Eigen::VectorXd v(5);
-  v << -0.1, -0.5, 0.4, 0.2, -0.3;  // [rad/s], any
-  Eigen::Vector2d anchor;
-  CalcSemiQuadSwingFootKinematics(q, Eigen::VectorXd::Zero(5), &anchor, nullptr, nullptr);
-  SemiQuadDoubleSupportAffineMap map;
-  CalcSemiQuadDoubleSupportAffineMap(plant.manipulator_dynamics(), q, v, anchor, 20.0, &map);
-  Eigen::Vector4d u;
-  u << 3.0, -12.0, 5.0, 1.5;  // [N m]
-  Eigen::VectorXd vdot;
-  Eigen::Vector2d lambda;
-  CalcSemiQuadDoubleSupportDynamics(plant.manipulator_dynamics(), q, v, u, anchor, 20.0, &vdot,
-                                    &lambda);
-  // One factorization for all u against the solve for this u: equal to rounding.
-  EXPECT_LT((map.vdot0 + map.vdot_per_u * u - vdot).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LT((map.lambda0 + map.lambda_per_u * u - lambda).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST(SemiQuadWalkerTest, DynamicDoubleSupportGivesBothFeetTheSameFrictionRatio) {

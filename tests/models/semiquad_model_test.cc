@@ -1,7 +1,7 @@
 // Tests of the SemiQuad model (models/semiquad_model.h) and of the Appendix B gait
 // (models/semiquad_gait.h) of Breivik's thesis: kinematics at the phase ends, the
-// relabelling maps (3.5)-(3.7), the step length, the readings of Table 3.1, and the shipped
-// URDF.
+// relabelling maps (3.5)-(3.7), the step length, the readings of Table 3.1, the shipped
+// URDF, the swing foot's closed-form kinematics and the model as ManipulatorDynamics.
 
 #include "poincare/models/semiquad_model.h"
 
@@ -411,6 +411,48 @@ double FindTurningAngleFromRest(const MultibodyModel& model, const SemiQuadGaitP
     Y = Y_next;
   }
   return std::nan("");
+}
+
+TEST(SemiQuadModelTest, SwingFootKinematicsAreTheModelsFootAndItsDerivatives) {
+  const MultibodyModel model(MakeSemiQuadDescription());
+  SemiQuadVector q, v;
+  q << 0.36, 0.12, 2.41, -0.2, 0.3;  // [rad], near the phase-3 start
+  v << 0.4, -0.3, 0.2, 0.5, -0.6;    // [rad/s], any
+  Eigen::Vector2d p, Jdv;
+  Eigen::Matrix<double, 2, 5> J;
+  CalcSemiQuadSwingFootKinematics(q, v, &p, &J, &Jdv);
+  // The closed form against Simbody's swing-foot frame: rounding only.
+  EXPECT_LT((p - SwingFootByModel(model, q)).cwiseAbs().maxCoeff(), 1e-12);
+  // J against central differences of p with step h: error ~ h^2 (p's third derivative,
+  // below 2 m) / 6, under 1e-9.
+  const double h = 1e-5;
+  for (int i = 0; i < 5; ++i) {
+    Eigen::Vector2d p_plus, p_minus;
+    CalcSemiQuadSwingFootKinematics(q + h * SemiQuadVector::Unit(i), v, &p_plus, nullptr, nullptr);
+    CalcSemiQuadSwingFootKinematics(q - h * SemiQuadVector::Unit(i), v, &p_minus, nullptr, nullptr);
+    EXPECT_LT((J.col(i) - (p_plus - p_minus) / (2 * h)).cwiseAbs().maxCoeff(), 1e-9) << i;
+  }
+  // J' v is the time derivative of J along q(t) = q + t v, times v: the same differences.
+  Eigen::Matrix<double, 2, 5> J_plus, J_minus;
+  CalcSemiQuadSwingFootKinematics(q + h * v, v, nullptr, &J_plus, nullptr);
+  CalcSemiQuadSwingFootKinematics(q - h * v, v, nullptr, &J_minus, nullptr);
+  EXPECT_LT((Jdv - (J_plus - J_minus) * v / (2 * h)).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+TEST(SemiQuadModelTest, DynamicsAreTheModelsTermsWithTheFourJointTorques) {
+  const ManipulatorDynamics d = MakeSemiQuadDynamics();
+  EXPECT_EQ(d.num_positions, 5);
+  // B selects q2..q5 (tau2..tau5 of the thesis; the stance ankle is not driven).
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(5, 4);
+  B.bottomRows(4).setIdentity();
+  EXPECT_EQ(d.actuation_matrix, B);
+  const MultibodyModel model(MakeSemiQuadDescription());
+  const auto ws = model.MakeWorkspace();
+  const Eigen::VectorXd q = Configuration(3, false);
+  Eigen::MatrixXd M_pool, M_model;
+  d.calc_mass_matrix(q, &M_pool);
+  model.CalcMassMatrix(ws.get(), q, &M_model);
+  EXPECT_EQ(M_pool, M_model);  // the same model's call with another workspace: to the bit
 }
 
 TEST(SemiQuadGaitTest, DefaultReadingTurnsWhereAppendixBStartsPhasesTwoAndFour) {

@@ -18,7 +18,7 @@ namespace {
 
 using diagrams::MakeSemiQuadWalkerOptions;
 using diagrams::SemiQuadWalkerOptions;
-using diagrams::SemiQuadMotorTorqueLimit;
+using models::SemiQuadMotorTorqueLimit;
 using diagrams::SemiQuadWalker;
 
 // The tolerances of a test run: 1e-6 keeps a 20-step PID walk near 3 s of CPU; the
@@ -123,7 +123,7 @@ TEST(SemiQuadWalkTest, StepToStepCycleOfComputedTorqueHasZeroMultipliers) {
 SemiQuadWalkOptions DynamicDoubleSupportWalk() {
   SemiQuadWalkOptions o;
   o.walker = MakeSemiQuadWalkerOptions(VirtualConstraintControlLaw::kComputedTorque);
-  o.walker.plant = diagrams::MakeSemiQuadDynamicDoubleSupportOptions();
+  o.walker.plant = models::MakeSemiQuadDynamicDoubleSupportOptions();
   o.steps = 20;
   o.simulator.integrator.relative_tolerance = 1e-6;
   o.simulator.integrator.absolute_tolerance = 1e-6;
@@ -152,7 +152,7 @@ TEST(SemiQuadWalkTest, DynamicDoubleSupportWithAUnilateralRearFootLiftsOffBefore
   // The rear foot may only push: it unloads 83 % of the way (measured: q1 = 0.3905 after
   // 1.385 s of 2 s), and the robot enters phase 3 short of its start and falls.
   SemiQuadWalkOptions o = DynamicDoubleSupportWalk();
-  o.walker.plant.rear_contact = diagrams::SemiQuadRearContact::kUnilateral;
+  o.walker.plant.rear_contact = models::SemiQuadRearContact::kUnilateral;
   o.steps = 2;
   const SemiQuadWalkReport r = SimulateSemiQuadWalk(o);
   EXPECT_TRUE(r.fell);
@@ -163,7 +163,7 @@ TEST(SemiQuadWalkTest, DynamicDoubleSupportWithAUnilateralRearFootLiftsOffBefore
 TEST(SemiQuadWalkTest, StepToStepCycleWithTheDynamicDoubleSupportHasVanishingMultipliers) {
   SemiQuadWalkerOptions options =
       MakeSemiQuadWalkerOptions(VirtualConstraintControlLaw::kComputedTorque);
-  options.plant = diagrams::MakeSemiQuadDynamicDoubleSupportOptions();
+  options.plant = models::MakeSemiQuadDynamicDoubleSupportOptions();
   AddSemiQuadNominalPhases(&options);
   const SemiQuadWalker walker(options);
   const auto context = MakeSemiQuadWalkStartContext(walker);

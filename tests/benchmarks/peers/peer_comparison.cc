@@ -337,7 +337,7 @@ int RunLimitCycle(const Args& args) {
 // the plant's manipulator_terms output).
 class BareWalker {
  public:
-  BareWalker(const diagrams::SemiQuadWalkerOptions& o, const diagrams::SemiQuadWalkerPlant& path,
+  BareWalker(const diagrams::SemiQuadWalkerOptions& o, const models::SemiQuadWalkerPlant& path,
              int steps)
       : model_(models::MakeSemiQuadDescription(o.model)),
         ws_(model_.MakeWorkspace()),
@@ -348,7 +348,7 @@ class BareWalker {
     for (const char* name : models::kSemiQuadActuatedJoints) actuated.emplace_back(name);
     model_.CalcActuationMatrix(actuated, &B_);
     for (int k = 1; k <= 4; ++k)
-      phases_.push_back(diagrams::MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(k)));
+      phases_.push_back(models::MakeSemiQuadPhaseConstraint(models::GetSemiQuadGaitPhase(k)));
     phases_.push_back(phases_[2]);  // double support: phase 3's constraint
     phases_[2].CalcConfiguration(models::GetSemiQuadGaitPhase(3).theta_begin_rad, &phase3_start_,
                                  nullptr, nullptr);
@@ -444,7 +444,7 @@ class BareWalker {
         models::CalcSemiQuadRelabelling(x->head<5>(), models::SemiQuadImpact::kPhase4To1, &q_plus);
         models::CalcSemiQuadVelocityRelabelling(x->segment<5>(5), &v_plus);
         x->head(5) = q_plus;
-        if (options_.plant.landing == diagrams::SemiQuadLandingVelocity::kStop)
+        if (options_.plant.landing == models::SemiQuadLandingVelocity::kStop)
           x->segment(5, 5).setZero();
         else
           x->segment(5, 5) = v_plus;
@@ -457,7 +457,7 @@ class BareWalker {
   enum { kPhase1 = 0, kPhase2 = 1, kPhase3 = 2, kPhase4 = 3, kDoubleSupport = 4 };
   MultibodyModel model_;
   std::unique_ptr<MultibodyWorkspace> ws_;
-  const diagrams::SemiQuadWalkerPlant* path_;
+  const models::SemiQuadWalkerPlant* path_;
   diagrams::SemiQuadWalkerOptions options_;
   Eigen::MatrixXd B_;
   mutable Eigen::MatrixXd M_;

@@ -268,7 +268,7 @@ void SemiQuadWalkerPlant::CalcAcceleration(const LeafContext& context,
     return;
   }
   auto vdot = out->head(5);
-  if (ReadMode(context) == static_cast<int>(SemiQuadWalkerMode::kDoubleSupport)) {
+  if (GetMode(context) == SemiQuadWalkerMode::kDoubleSupport) {
     // The kinematic path's acceleration by central differences of its velocity.
     const Eigen::VectorXd& ds = context.get_discrete_state(kDoubleSupportGroup);
     const double t = context.get_time() - ds[0];
@@ -304,17 +304,13 @@ void SemiQuadWalkerPlant::CalcKinematicDoubleSupportFlow(const HybridSystem& sys
   xdot->tail(5) = plant.EvalCacheVector(context, plant.vdot_cache_).head(5);
 }
 
-int SemiQuadWalkerPlant::ReadMode(const LeafContext& context) const {
-  return static_cast<int>(context.get_discrete_state(mode_state_group())[0]);
-}
-
 MultibodyWorkspace& SemiQuadWalkerPlant::Workspace(const LeafContext& context) const {
   return GetMutableScratch(context, workspace_).get();
 }
 
 bool SemiQuadWalkerPlant::InDynamicDoubleSupport(const LeafContext& context) const {
   return options_.double_support == SemiQuadDoubleSupport::kDynamic &&
-         ReadMode(context) == static_cast<int>(SemiQuadWalkerMode::kDoubleSupport);
+         GetMode(context) == SemiQuadWalkerMode::kDoubleSupport;
 }
 
 SemiQuadWalkerMode SemiQuadWalkerPlant::GetMode(const Context& context) const {

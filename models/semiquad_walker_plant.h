@@ -230,8 +230,6 @@ class SemiQuadWalkerPlant final : public HybridSystem {
   static void CalcKinematicDoubleSupportFlow(const HybridSystem& system,
                                              const LeafContext& context, DerivativeOutput* xdot);
   void DeclareTransitions();
-  // The mode index in this plant's own context (HybridSystem writes only mode indices).
-  int ReadMode(const LeafContext& context) const;
   bool InDynamicDoubleSupport(const LeafContext& context) const;
   MultibodyWorkspace& Workspace(const LeafContext& context) const;
   // (v', lambda) of the current mode (the cache entry's calculation).

@@ -6,8 +6,8 @@
 #include <exception>
 #include <random>
 #include <sstream>
-#include <thread>
 
+#include "poincare/analysis/parallel_for.h"
 #include "poincare/framework/error.h"
 #include "poincare/framework/output_file.h"
 
@@ -77,15 +77,10 @@ BasinResult BasinSampler::Sample(const Context& template_context) const {
   const auto wall_start = std::chrono::steady_clock::now();
   const SectionChart& chart = map_.from_chart();
   result.coordinate_names = chart.GetCoordinateNames();
-  Eigen::VectorXd base;
-  try {
-    system_->ValidateContext(template_context, "BasinSampler::Sample()");
-    base = options_.base_point.size() > 0 ? options_.base_point
-                                          : chart.CalcCoordinates(template_context);
-  } catch (const std::exception& e) {
-    result.error = std::string("BasinSampler::Sample(): ") + e.what();
-    return result;
-  }
+  system_->ValidateContext(template_context, "BasinSampler::Sample()");
+  const Eigen::VectorXd base = options_.base_point.size() > 0
+                                   ? options_.base_point
+                                   : chart.CalcCoordinates(template_context);
   // The starts.
   std::vector<Eigen::VectorXd> starts;
   if (options_.num_random_samples > 0) {
@@ -114,9 +109,9 @@ BasinResult BasinSampler::Sample(const Context& template_context) const {
   }
   result.samples.resize(starts.size());
   const int total = static_cast<int>(starts.size());
-  int threads = options_.num_threads > 0 ? options_.num_threads
-                                         : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min(threads, total));
+  const int threads = internal::InParallelWork()
+                          ? 1
+                          : internal::ResolveThreadCount(options_.num_threads, total);
   result.num_threads = threads;
 
   auto run = [&](int k) {
@@ -154,16 +149,7 @@ BasinResult BasinSampler::Sample(const Context& template_context) const {
       sample.message = std::string("BasinSampler::Sample(): ") + e.what();
     }
   };
-  if (threads == 1) {
-    for (int k = 0; k < total; ++k) run(k);
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t)
-      pool.emplace_back([&, t] {
-        for (int k = t; k < total; k += threads) run(k);
-      });
-    for (std::thread& thread : pool) thread.join();
-  }
+  internal::ParallelFor(total, threads, [&](long long k) { run(static_cast<int>(k)); });
   result.counts.assign(options_.cycles.size(), 0);
   for (const BasinSample& s : result.samples) {
     if (!s.computed) {
@@ -174,7 +160,7 @@ BasinResult BasinSampler::Sample(const Context& template_context) const {
     if (s.cycle == BasinSample::kNone) ++result.num_none;
     if (s.cycle == BasinSample::kNoReturn) ++result.num_no_return;
   }
-  result.wall_time_in_seconds =
+  result.wall_time_sec =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }
@@ -210,8 +196,7 @@ JsonValue BasinResult::ToJson() const {
   for (int c : counts) counts_json.Append(c);
   out.Set("coordinate_names", names).Set("counts", counts_json).Set("none", num_none)
       .Set("no_return", num_no_return).Set("threads", num_threads)
-      .Set("wall_time_sec", wall_time_in_seconds).Set("stopped", stopped);
-  if (!error.empty()) out.Set("error", error);
+      .Set("wall_time_sec", wall_time_sec).Set("stopped", stopped);
   JsonValue list = JsonValue::Array();
   for (const BasinSample& s : samples)
     if (s.computed)

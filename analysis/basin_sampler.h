@@ -54,7 +54,8 @@ struct BasinSamplerOptions {
   int max_crossings = 200;
   /// Settings of each return (crossings is forced to 1).
   ReturnMapOptions map_options{};
-  /// Threads; 0: std::thread::hardware_concurrency().
+  /// Threads; 0: std::thread::hardware_concurrency(). Inside another tool's parallel work
+  /// (parallel_for.h), 1.
   int num_threads = 0;
   /// Optional: when it becomes true (a signal handler may set it), no further sample is
   /// started; the samples in progress finish, and the result has `stopped` set and keeps
@@ -88,13 +89,11 @@ struct BasinResult {
   int num_none = 0;
   int num_no_return = 0;
   int num_threads = 0;
-  double wall_time_in_seconds = -1.0;
-  std::string error;  ///< Set if the sampling could not start.
+  double wall_time_sec = -1.0;
   /// The sampling was stopped (BasinSamplerOptions::stop) before every sample was computed;
   /// the counts are of the computed samples.
   bool stopped = false;
 
-  bool succeeded() const { return error.empty(); }
   /// Columns: start coordinates, cycle, crossings, time_sec, end coordinates, message; one
   /// row per computed sample.
   std::string ToCsv() const;
@@ -110,8 +109,9 @@ class BasinSampler {
   ///         `system` (the message says which).
   BasinSampler(const System& system, BasinSamplerOptions options);
 
-  /// Samples from `template_context`, a context on the section. Never throws: failures of
-  /// single samples are in the samples, a failure to start in BasinResult::error.
+  /// Samples from `template_context`, a context on the section. The outcome of each sample
+  /// (a cycle reached, none, a run that fails or throws) is in the sample.
+  /// @throws std::exception if the template context is not of the system.
   BasinResult Sample(const Context& template_context) const;
 
   const SectionChart& chart() const { return map_.from_chart(); }

@@ -15,6 +15,7 @@
 #include <glog/logging.h>
 
 #include "poincare/analysis/floquet.h"
+#include "poincare/analysis/system_paths.h"
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/leaf_system.h"
@@ -35,8 +36,6 @@ const char* to_string(LimitCycleTermination termination) {
       return "STATE_DOES_NOT_RETURN";
     case LimitCycleTermination::kNotSmooth:
       return "NOT_SMOOTH";
-    case LimitCycleTermination::kInvalidOptions:
-      return "INVALID_OPTIONS";
   }
   return "UNKNOWN";
 }
@@ -350,7 +349,7 @@ struct Search {
     summary.message = std::move(ending.message);
     summary.converged = ending.termination == LimitCycleTermination::kConvergence;
     summary.num_simulations = shared.simulations;
-    summary.wall_time_in_seconds =
+    summary.wall_time_sec =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return summary;
   }
@@ -400,18 +399,21 @@ Outcome MakeLegs(Search* s, const Context& template_context) {
                                              s->node_sections[(i + 1) % m], s->map_options);
       s->legs.push_back(std::move(leg));
     }
-  } catch (const std::exception& e) {
-    return Ending{LimitCycleTermination::kInvalidOptions,
-                  std::string("FindLimitCycle(): ") + e.what()};
+  } catch (const std::exception&) {
+    internal::RethrowWithContext("FindLimitCycle()");
   }
   s->summary.coordinate_names = s->legs[0]->map->from_chart().GetCoordinateNames();
+  const int n = s->legs[0]->map->from_chart().size();
+  POINCARE_THROW_UNLESS(s->options.initial_guess.size() == 0 || s->options.initial_guess.size() == n,
+                        "FindLimitCycle(): LimitCycleFinderOptions::initial_guess has ",
+                        s->options.initial_guess.size(), " elements; the section's coordinates "
+                        "are ", n, ": ", JoinQuoted(s->summary.coordinate_names), ".");
   try {
     // The names given to IgnoreInStateCheck() must be state elements.
     for (int i = 0; i < m; ++i)
       CheckStateReturn(s->legs[i]->map->to_chart(), template_context, template_context, 1.0);
-  } catch (const std::exception& e) {
-    return Ending{LimitCycleTermination::kInvalidOptions,
-                  std::string("FindLimitCycle(): ") + e.what()};
+  } catch (const std::exception&) {
+    internal::RethrowWithContext("FindLimitCycle()");
   }
   return std::nullopt;
 }
@@ -437,12 +439,6 @@ Outcome StartAtNodeZero(Search* s, const Context& template_context) {
   }
   Eigen::VectorXd xi0 = s->legs[0]->map->from_chart().CalcCoordinates(*node_context);
   if (options.initial_guess.size() > 0) {
-    if (options.initial_guess.size() != xi0.size())
-      return Ending{LimitCycleTermination::kInvalidOptions,
-                    internal::StrCat("LimitCycleFinderOptions::initial_guess has ",
-                                     options.initial_guess.size(), " elements but the section has ",
-                                     xi0.size(), " coordinates (",
-                                     internal::StrCat(s->summary.coordinate_names.size()), ").")};
     xi0 = options.initial_guess;
   }
   s->summary.initial_guess = xi0;
@@ -778,9 +774,9 @@ Ending Verdict(const Search& s) {
 LimitCycleSummary Find(const System& system, const Context& template_context,
                        const LimitCycleFinderOptions& options,
                        std::unique_ptr<Context>* cycle_context) {
-  Search s(system, options);
   std::string why;
-  if (!options.IsValid(&why)) return s.Finish({LimitCycleTermination::kInvalidOptions, why});
+  POINCARE_THROW_UNLESS(options.IsValid(&why), "FindLimitCycle(): ", why);
+  Search s(system, options);
   if (Outcome end = MakeLegs(&s, template_context)) return s.Finish(std::move(*end));
   if (Outcome end = StartAtNodeZero(&s, template_context)) return s.Finish(std::move(*end));
   if (Outcome end = StartTheOtherNodes(&s)) return s.Finish(std::move(*end));
@@ -804,6 +800,8 @@ LimitCycleSummary FindLimitCycle(const System& system, const Context& template_c
   if (cycle_context != nullptr) cycle_context->reset();
   try {
     return Find(system, template_context, options, cycle_context);
+  } catch (const std::logic_error&) {
+    throw;  // the caller's mistake, or a model's: not an outcome of the search
   } catch (const std::exception& e) {
     LimitCycleSummary summary;
     summary.termination_type = LimitCycleTermination::kFailure;
@@ -816,8 +814,7 @@ std::string LimitCycleSummary::BriefReport() const {
   std::ostringstream out;
   out << std::setprecision(6);
   out << "FindLimitCycle: " << to_string(termination_type);
-  if (termination_type == LimitCycleTermination::kInvalidOptions ||
-      termination_type == LimitCycleTermination::kFailure ||
+  if (termination_type == LimitCycleTermination::kFailure ||
       termination_type == LimitCycleTermination::kNoConvergence ||
       termination_type == LimitCycleTermination::kStateDoesNotReturn ||
       termination_type == LimitCycleTermination::kNotSmooth) {
@@ -859,7 +856,7 @@ std::string LimitCycleSummary::FullReport() const {
       << "  iterations         " << num_iterations << " (" << num_successful_iterations
       << " successful)\n"
       << "  simulations        " << num_simulations << "\n"
-      << "  wall time          " << std::setprecision(4) << wall_time_in_seconds << " s\n"
+      << "  wall time          " << std::setprecision(4) << wall_time_sec << " s\n"
       << std::setprecision(6) << "  residual |P(x)-x|  initial " << initial_residual_norm
       << ", final " << residual_norm << "\n";
   out << std::setprecision(15);

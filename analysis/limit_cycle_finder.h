@@ -102,12 +102,10 @@ enum class LimitCycleTermination {
   /// event that fires at once, two events that change order). The period and fixed point are
   /// usable; the multipliers would not be, and are not computed.
   kNotSmooth,
-  /// The options (or the section names) are invalid; nothing was computed.
-  kInvalidOptions,
 };
 
 /// "CONVERGENCE", "NO_CONVERGENCE", "FAILURE", "UNSTABLE", "STATE_DOES_NOT_RETURN",
-/// "NOT_SMOOTH", "INVALID_OPTIONS".
+/// "NOT_SMOOTH".
 const char* to_string(LimitCycleTermination termination);
 
 /// The finder's default simulator settings: DOP853 (Dormand-Prince 8(5,3)) with relative and
@@ -223,7 +221,7 @@ struct LimitCycleSummary {
   int num_successful_iterations = -1;
   /// Simulations run (every return-map evaluation, including the Jacobians' columns).
   int num_simulations = -1;
-  double wall_time_in_seconds = -1.0;
+  double wall_time_sec = -1.0;
 
   // --- Linearization -------------------------------------------------------------------
   JacobianMethod jacobian_method = JacobianMethod::kCentralDifferences;
@@ -276,7 +274,13 @@ struct LimitCycleSummary {
 };
 
 /// Finds a limit cycle of `system` near the orbit of `template_context` (see the file comment
-/// and LimitCycleFinderOptions). Never throws: every failure is a summary with a reason.
+/// and LimitCycleFinderOptions). The outcomes of the search (no convergence, a simulation that
+/// fails or does not return, an unstable or non-smooth cycle) are summaries with a reason;
+/// mistakes throw (docs/architecture.md, "Errors").
+/// @throws std::exception (a std::logic_error) if the options are invalid (IsValid()), the
+///         template context is not of `system`, the sections do not resolve in `system`,
+///         initial_guess has another size than the section's coordinates, or a model throws
+///         a std::logic_error during a simulation (the message names the simulation).
 /// @param[out] cycle_context if not null, set to the context on node 0's section at the fixed
 ///             point (null unless a fixed point was found): a template for continuation.
 LimitCycleSummary FindLimitCycle(const System& system, const Context& template_context,

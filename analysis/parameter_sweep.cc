@@ -6,8 +6,8 @@
 #include <exception>
 #include <memory>
 #include <sstream>
-#include <thread>
 
+#include "poincare/analysis/parallel_for.h"
 #include "poincare/analysis/system_paths.h"
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
@@ -95,17 +95,13 @@ ParameterSweepResult SweepParameters(const System& system, const Context& templa
   result.mode = options.mode;
   const auto wall_start = std::chrono::steady_clock::now();
   std::string why;
-  if (!options.IsValid(&why)) {
-    result.error = "SweepParameters(): " + why;
-    return result;
-  }
+  POINCARE_THROW_UNLESS(options.IsValid(&why), "SweepParameters(): ", why);
+  system.ValidateContext(template_context, "SweepParameters()");
   std::vector<Setter> setters;
   try {
-    system.ValidateContext(template_context, "SweepParameters()");
     setters = MakeSetters(system, options.axes);
-  } catch (const std::exception& e) {
-    result.error = std::string("SweepParameters(): ") + e.what();
-    return result;
+  } catch (const std::exception&) {
+    internal::RethrowWithContext("SweepParameters()");
   }
   for (const SweepAxis& axis : options.axes) result.axis_names.push_back(axis.name);
   if (options.mode == SweepMode::kSimulation) result.state_names = GetContinuousStateNames(system);
@@ -125,9 +121,9 @@ ParameterSweepResult SweepParameters(const System& system, const Context& templa
     result.points[k].values = std::move(values);
   }
 
-  int threads = options.num_threads > 0 ? options.num_threads
-                                        : static_cast<int>(std::thread::hardware_concurrency());
-  threads = static_cast<int>(std::max<long long>(1, std::min<long long>(threads, total)));
+  const int threads = internal::InParallelWork()
+                          ? 1
+                          : internal::ResolveThreadCount(options.num_threads, total);
   result.num_threads = threads;
 
   // The cycle context of each converged point (for the repair passes below).
@@ -207,17 +203,9 @@ ParameterSweepResult SweepParameters(const System& system, const Context& templa
     Eigen::VectorXd previous_point = seed_point;
     for (long long k = begin; k < end; ++k) solve_point(k, &previous_cycle, &previous_point);
   };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) {
-    const long long begin = first + (total - first) * t / threads;
-    const long long end = first + (total - first) * (t + 1) / threads;
-    if (threads == 1) {
-      run_chunk(begin, end);
-    } else {
-      pool.emplace_back(run_chunk, begin, end);
-    }
-  }
-  for (std::thread& thread : pool) thread.join();
+  internal::ParallelFor(threads, threads, [&](long long t) {
+    run_chunk(first + (total - first) * t / threads, first + (total - first) * (t + 1) / threads);
+  });
   // Repair: a point that failed next to a converged neighbour (a chunk that started badly, the
   // points before the first cycle found) is solved again from the neighbour's cycle, forwards
   // and then backwards, one at a time.
@@ -238,7 +226,7 @@ ParameterSweepResult SweepParameters(const System& system, const Context& templa
         !p.summary.coordinate_names.empty())
       result.state_names = p.summary.coordinate_names;
   result.stopped = result.num_computed() < total;
-  result.wall_time_in_seconds =
+  result.wall_time_sec =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }
@@ -314,9 +302,8 @@ JsonValue ParameterSweepResult::ToJson() const {
   out.Set("mode", mode == SweepMode::kLimitCycle ? "limit-cycle" : "simulation")
       .Set("axes", axes)
       .Set("threads", num_threads)
-      .Set("wall_time_sec", wall_time_in_seconds)
+      .Set("wall_time_sec", wall_time_sec)
       .Set("stopped", stopped);
-  if (!error.empty()) out.Set("error", error);
   JsonValue list = JsonValue::Array();
   for (const SweepPoint& p : points) {
     if (!p.computed) continue;

@@ -67,7 +67,9 @@ struct ParameterSweepOptions {
   /// kSimulation: the run's length [s] and the simulator's settings.
   double duration_sec = 10.0;
   SimulatorOptions simulator{};
-  /// Threads; 0 uses std::thread::hardware_concurrency().
+  /// Threads; 0 uses std::thread::hardware_concurrency(). The finder's Jacobian threads are
+  /// within this budget: inside a sweep's thread the Jacobian's columns run on that thread
+  /// (parallel_for.h).
   int num_threads = 0;
   /// Optional: when it becomes true (a signal handler may set it), no further point is
   /// started; the points in progress finish, and the result has `stopped` set and keeps
@@ -99,14 +101,10 @@ struct ParameterSweepResult {
   std::vector<std::string> state_names;
   std::vector<SweepPoint> points;  ///< In grid order (last axis fastest).
   int num_threads = 0;
-  double wall_time_in_seconds = -1.0;
-  /// A failure of the sweep as a whole (an axis that does not resolve, invalid options);
-  /// empty when the points were computed (each point has its own status).
-  std::string error;
+  double wall_time_sec = -1.0;
   /// The sweep was stopped (ParameterSweepOptions::stop) before every point was computed.
   bool stopped = false;
 
-  bool succeeded() const { return error.empty(); }
   /// The points computed (all of them unless `stopped`).
   long long num_computed() const;
   /// The table as CSV: one header line, then one row per point. kLimitCycle columns: the
@@ -123,8 +121,13 @@ struct ParameterSweepResult {
   JsonValue ToJson() const;
 };
 
-/// Runs the sweep. Never throws: a sweep that cannot start has `error` set; each point's
-/// failure is in its summary or message.
+/// Runs the sweep. Each point's outcome is in its summary or message, whatever ends it (a
+/// finder that does not converge, a simulation that fails, a model that throws at that
+/// parameter value, even a std::logic_error such as a parameter out of the model's range):
+/// one point does not cost the others.
+/// @throws std::exception if the options are invalid (ParameterSweepOptions::IsValid()), an
+///         axis does not name a numeric parameter of `system` (the message lists them), or
+///         the template context is not of `system`.
 ParameterSweepResult SweepParameters(const System& system, const Context& template_context,
                                      const ParameterSweepOptions& options);
 

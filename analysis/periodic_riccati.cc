@@ -41,8 +41,6 @@ const char* to_string(PeriodicRiccatiTermination termination) {
       return "NO_CONVERGENCE";
     case PeriodicRiccatiTermination::kFailure:
       return "FAILURE";
-    case PeriodicRiccatiTermination::kInvalidOptions:
-      return "INVALID_OPTIONS";
   }
   return "UNKNOWN";
 }
@@ -99,7 +97,7 @@ PeriodicRiccati::PeriodicRiccati(const TransverseLinearization& linearization,
   const auto start = std::chrono::steady_clock::now();
   summary_.method = options_.method;
   Solve();
-  summary_.wall_time_in_seconds =
+  summary_.wall_time_sec =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -172,11 +170,8 @@ void PeriodicRiccati::Solve() {
   const TransverseLinearization& lin = *linearization_;
   const int d = lin.transverse_dimension(), m = lin.num_inputs();
   std::string why;
-  if (!options_.IsValid(d, m, &why)) {
-    summary_.termination_type = PeriodicRiccatiTermination::kInvalidOptions;
-    summary_.message = "PeriodicRiccati: invalid options: " + why + ".";
-    return;
-  }
+  POINCARE_THROW_UNLESS(options_.IsValid(d, m, &why), "PeriodicRiccati: invalid options: ", why,
+                        ".");
   Q_ = Symmetrize(options_.state_weight);
   R_ = Symmetrize(options_.input_weight);
   N_ = options_.cross_weight.size() > 0 ? options_.cross_weight : Eigen::MatrixXd::Zero(d, m);
@@ -331,8 +326,7 @@ std::string PeriodicRiccatiSummary::BriefReport() const {
       out << (i ? ", " : " ") << FormatNumber(std::abs(multipliers[i]));
     out << (is_stable() ? ": stable" : ": not stable");
   }
-  if (termination_type == PeriodicRiccatiTermination::kFailure ||
-      termination_type == PeriodicRiccatiTermination::kInvalidOptions)
+  if (termination_type == PeriodicRiccatiTermination::kFailure)
     out << ". " << message;
   return out.str();
 }
@@ -353,7 +347,7 @@ std::string PeriodicRiccatiSummary::FullReport() const {
   out << "multipliers:";
   for (Eigen::Index i = 0; i < multipliers.size(); ++i)
     out << "\n  " << FormatComplex(multipliers[i]) << "  |mu| = " << FormatNumber(std::abs(multipliers[i]));
-  out << "\nwall time: " << FormatNumber(wall_time_in_seconds) << " s\n";
+  out << "\nwall time: " << FormatNumber(wall_time_sec) << " s\n";
   return out.str();
 }
 

@@ -64,11 +64,9 @@ enum class PeriodicRiccatiTermination {
   kNoConvergence,
   /// A sweep failed (P not finite) or the Newton system was singular; nothing is usable.
   kFailure,
-  /// The weights or options are invalid for this linearization; nothing was computed.
-  kInvalidOptions,
 };
 
-/// "CONVERGENCE", "NO_CONVERGENCE", "FAILURE", "INVALID_OPTIONS".
+/// "CONVERGENCE", "NO_CONVERGENCE", "FAILURE".
 const char* to_string(PeriodicRiccatiTermination termination);
 
 struct PeriodicRiccatiOptions {
@@ -116,7 +114,7 @@ struct PeriodicRiccatiSummary {
   std::vector<double> residual_history;
   /// The final |P(0) - P(T)|_F / |P(T)|_F.
   double periodicity_error = -1.0;
-  double wall_time_in_seconds = -1.0;
+  double wall_time_sec = -1.0;
 
   // --- P along the orbit (the last sweep's samples) --------------------------------------
   /// max over the samples of |P - P^T|_F / |P|_F.
@@ -151,8 +149,10 @@ struct PeriodicRiccatiSummary {
 /// linearization, which must outlive it.
 class PeriodicRiccati {
  public:
-  /// Solves (2.51) for its periodic solution. Never throws for a solve that fails: the
-  /// summary says why (PeriodicRiccatiSummary).
+  /// Solves (2.51) for its periodic solution. A solve that fails is a summary that says why
+  /// (PeriodicRiccatiSummary).
+  /// @throws std::exception if the options are invalid for this linearization
+  ///         (PeriodicRiccatiOptions::IsValid(): weights of the wrong size, not symmetric...).
   PeriodicRiccati(const TransverseLinearization& linearization, PeriodicRiccatiOptions options);
   PeriodicRiccati(const PeriodicRiccati&) = delete;
   PeriodicRiccati& operator=(const PeriodicRiccati&) = delete;

@@ -306,8 +306,10 @@ void SectionChart::SetCoordinates(const Eigen::Ref<const Eigen::VectorXd>& point
   try {
     section_.embedding()(wrapped, context);
   } catch (const std::exception& e) {
-    internal::ThrowLogicError(internal::StrCat("the embedding of ", section_.GetDescription(),
-                                               " threw: ", e.what()));
+    // The embedding defines where the chart reaches: a point it rejects is outside the
+    // section's domain (a run-time outcome, as ReturnMap::Calc() reports it), not a mistake.
+    internal::ThrowRuntimeError(internal::StrCat("the embedding of ", section_.GetDescription(),
+                                                 " threw: ", e.what()));
   }
   const Eigen::VectorXd written = CalcCoordinates(*context);
   for (int i = 0; i < size(); ++i) {

@@ -197,8 +197,9 @@ class SectionChart {
   /// has one; everything else is left as it is. Time-relative coordinates are written
   /// relative to the context's current time; periodic coordinates are written reduced to
   /// [0, period).
-  /// @throws std::exception on a size mismatch, if the embedding throws (its message is
-  ///         kept) or if it changes a coordinate.
+  /// @throws std::exception (std::logic_error) on a size mismatch or if the embedding
+  ///         changes a coordinate; std::runtime_error, with the embedding's message, if the
+  ///         embedding throws (the point is outside where it defines a state).
   void SetCoordinates(const Eigen::Ref<const Eigen::VectorXd>& point, Context* context) const;
   /// A copy of `template_context` with `point` written in: the reconstruction of a point on
   /// the section.

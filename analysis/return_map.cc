@@ -75,6 +75,8 @@ ReturnMapResult ReturnMap::Calc(const Context& template_context,
   std::unique_ptr<Context> start;
   try {
     start = from_.MakeContext(template_context, point);
+  } catch (const std::logic_error&) {
+    internal::RethrowWithContext("ReturnMap::Calc()");
   } catch (const std::exception& e) {
     ReturnMapResult result;
     result.status = ReturnMapStatus::kInvalidPoint;
@@ -91,13 +93,9 @@ ReturnMapResult ReturnMap::CalcFromContext(const Context& start,
 
 ReturnMapResult ReturnMap::CalcFixedTime(const Context& start, double duration_sec,
                                          ReturnMapObserver* observer) const {
-  if (!(duration_sec >= 0.0) || !std::isfinite(duration_sec)) {
-    ReturnMapResult result;
-    result.status = ReturnMapStatus::kInvalidPoint;
-    result.message = internal::StrCat("ReturnMap::CalcFixedTime(): the duration must be >= 0 "
-                                      "and finite; it is ", duration_sec, ".");
-    return result;
-  }
+  POINCARE_THROW_UNLESS(duration_sec >= 0.0 && std::isfinite(duration_sec),
+                        "ReturnMap::CalcFixedTime(): the duration must be >= 0 and finite; it "
+                        "is ", duration_sec, ".");
   return Run(start, duration_sec, observer);
 }
 
@@ -247,6 +245,9 @@ ReturnMapResult ReturnMap::Run(const Context& start, double fixed_duration_sec,
       }
       return result;
     }
+  } catch (const std::logic_error&) {
+    // A mistake (a context of another system, a model that resizes a vector): not an outcome.
+    internal::RethrowWithContext("ReturnMap");
   } catch (const std::exception& e) {
     result.status = ReturnMapStatus::kSimulationFailed;
     result.message = std::string("ReturnMap: the simulation threw: ") + e.what();

@@ -50,7 +50,7 @@ enum class ReturnMapStatus {
   kReturned,          ///< The k-th crossing was reached; the point is valid.
   kNoReturn,          ///< The run reached max_return_time_sec without k crossings.
   kSimulationFailed,  ///< The simulator stopped early (Zeno, non-finite state, step size).
-  kInvalidPoint,      ///< The point could not be written into the template (wrong size).
+  kInvalidPoint,      ///< The section's embedding rejected the point (outside its domain).
 };
 
 /// "returned", "no return", "simulation failed", "invalid point".
@@ -204,7 +204,12 @@ class ReturnMap {
 
   /// P(point): writes `point` into a copy of `template_context` (a context on the `from`
   /// section, see poincare_section.h) and simulates to the k-th crossing of `to`.
-  /// Never throws for a run that fails: the status says why.
+  /// A run that fails is a status that says why: the simulator's failures (Zeno, a non-finite
+  /// state), a std::runtime_error thrown during the run (a model whose state left its
+  /// domain), a point the embedding rejects (kInvalidPoint).
+  /// @throws std::exception (std::logic_error) if `point` has another size than the chart,
+  ///         the context is not of the system, or the run throws a std::logic_error (a
+  ///         mistake in a model, such as a derivative of the wrong size).
   ReturnMapResult Calc(const Context& template_context,
                        const Eigen::Ref<const Eigen::VectorXd>& point) const;
   /// Simulates from `start` (a root context anywhere, on the section or not) to the k-th
@@ -213,6 +218,7 @@ class ReturnMap {
                                   ReturnMapObserver* observer = nullptr) const;
   /// Simulates from `start` for `duration_sec` [s] exactly (no section), reporting each event
   /// group to `observer`. Used for monodromy matrices of smooth orbits.
+  /// @throws std::exception if duration_sec is negative or not finite.
   ReturnMapResult CalcFixedTime(const Context& start, double duration_sec,
                                 ReturnMapObserver* observer = nullptr) const;
 

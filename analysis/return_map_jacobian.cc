@@ -6,8 +6,8 @@
 #include <exception>
 #include <limits>
 #include <memory>
-#include <thread>
 
+#include "poincare/analysis/parallel_for.h"
 #include "poincare/framework/error.h"
 #include "poincare/framework/integrator.h"
 #include "poincare/framework/leaf_context.h"
@@ -41,22 +41,6 @@ double CalcAutomaticRelativeStep(const SimulatorOptions* options, double return_
 }
 
 namespace {
-
-// Runs `work(j)` for j in [0, n) on up to `threads` threads.
-template <typename Work>
-void ParallelFor(int n, int threads, const Work& work) {
-  threads = std::max(1, std::min(threads, n));
-  if (threads == 1) {
-    for (int j = 0; j < n; ++j) work(j);
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t)
-    pool.emplace_back([&work, n, threads, t] {
-      for (int j = t; j < n; j += threads) work(j);
-    });
-  for (std::thread& thread : pool) thread.join();
-}
 
 Eigen::VectorXd StepsFor(const Eigen::VectorXd& point, double eta) {
   const double scale = point.size() > 0 ? 0.1 * point.cwiseAbs().maxCoeff() : 0.0;
@@ -492,7 +476,8 @@ Columns RunColumns(const ReturnMap& map, const Context& template_context,
   out.steps = steps;
   out.failures.resize(n);
   out.changes.resize(n);
-  ParallelFor(n, num_threads, [&](int j) {
+  internal::ParallelFor(n, num_threads, [&](long long jj) {
+    const int j = static_cast<int>(jj);
     for (int halvings = 0;; ++halvings) {
       const double h = out.steps[j];
       Eigen::VectorXd image[2];
@@ -723,6 +708,8 @@ ReturnMapJacobian CalcReturnMapJacobian(const ReturnMap& map, const Context& tem
     out.succeeded = true;
     out.message = "CalcReturnMapJacobian(): variational equations with saltation matrices.";
     return out;
+  } catch (const std::logic_error&) {
+    internal::RethrowWithContext("CalcReturnMapJacobian()");
   } catch (const std::exception& e) {
     out.succeeded = false;
     out.message = std::string("CalcReturnMapJacobian(): ") + e.what();
@@ -800,7 +787,8 @@ MonodromyMatrix CalcMonodromyMatrix(const ReturnMap& map, const Context& start, 
       const Eigen::VectorXd h = StepsFor(x0, eta);
       out.matrix.resize(n, n);
       std::vector<std::string> failures(n);
-      ParallelFor(n, std::max(1, options.num_threads), [&](int j) {
+      internal::ParallelFor(n, options.num_threads, [&](long long jj) {
+        const int j = static_cast<int>(jj);
         Eigen::VectorXd xp = x0, xm = x0;
         xp[j] += h[j];
         xm[j] -= h[j];
@@ -826,6 +814,8 @@ MonodromyMatrix CalcMonodromyMatrix(const ReturnMap& map, const Context& start, 
     out.succeeded = true;
     out.message = internal::StrCat("CalcMonodromyMatrix(): ", to_string(options.method), ".");
     return out;
+  } catch (const std::logic_error&) {
+    internal::RethrowWithContext("CalcMonodromyMatrix()");
   } catch (const std::exception& e) {
     out.message = std::string("CalcMonodromyMatrix(): ") + e.what();
     return out;

@@ -82,7 +82,8 @@ struct ReturnMapJacobianOptions {
   /// Central differences: the relative step eta; 0 picks eta = cbrt(eps_sim) as in the file
   /// comment.
   double relative_step = 0.0;
-  /// Central differences: columns computed in parallel on this many threads (>= 1).
+  /// Central differences: columns computed in parallel on this many threads (>= 1); inside
+  /// another tool's parallel work (a sweep's thread) on that thread alone (parallel_for.h).
   int num_threads = 1;
   /// Compare the events of every perturbed run (central differences) or of every perturbed
   /// start (variational) with the nominal run's; where they differ the map is not smooth at
@@ -133,7 +134,9 @@ double CalcAutomaticRelativeStep(const SimulatorOptions* options, double return_
 /// dP/dxi at `point` of `map`, with `template_context` as in ReturnMap::Calc().
 /// @param nominal the run of the map from `point` (for the automatic step and the events to
 ///        compare with), or null (one extra simulation makes it).
-/// Never throws for a failed run; the result says why.
+/// A failed run is a result that says why.
+/// @throws std::exception (std::logic_error) as ReturnMap::Calc() does: a point of another
+///         size, or a model's mistake during a run.
 ReturnMapJacobian CalcReturnMapJacobian(const ReturnMap& map, const Context& template_context,
                                         const Eigen::Ref<const Eigen::VectorXd>& point,
                                         const ReturnMapJacobianOptions& options = {},

@@ -41,8 +41,8 @@ CoupledHoppers::CoupledHoppers(const Params& params) : params_(params) {
         std::make_unique<PhaseEstimator>(
             PhaseEstimator::Params{.direction = CrossingDirection::kRising,
                                    .period_source = params.period_source,
-                                   .initial_period_sec = cycle.period,
-                                   .initial_crossing_time_sec = cycle.bottom_time}));
+                                   .initial_period_sec = cycle.period_sec,
+                                   .initial_crossing_time_sec = cycle.bottom_time_sec}));
   }
   coupler_ = builder.AddNamedSystem(
       "coupler", std::make_unique<ReferenceFieldCoupler>(
@@ -75,7 +75,7 @@ void CoupledHoppers::SetInitialStates(Context* root, const InitialState& hopper1
   for (int i = 0; i < 2; ++i) {
     hoppers_[i]->SetState(root, *states[i]);
     const VerticalHopper::CycleRecord cycle = hoppers_[i]->GetCycle(*root);
-    estimators_[i]->SetLastCrossing(root, cycle.bottom_time, cycle.period);
+    estimators_[i]->SetLastCrossing(root, cycle.bottom_time_sec, cycle.period_sec);
   }
 }
 

@@ -14,6 +14,7 @@ namespace poincare {
 namespace internal {
 
 void ThrowLogicError(const std::string& message) { throw std::logic_error(message); }
+void ThrowRuntimeError(const std::string& message) { throw std::runtime_error(message); }
 
 void Abort(const char* condition, const char* file, int line) {
   std::fprintf(stderr,

@@ -2,9 +2,16 @@
 /// @file
 /// Error reporting for poincare, in three levels (STYLE.md rule 7):
 ///  - POINCARE_THROW_UNLESS(cond, message): a caller's mistake; throws std::logic_error.
+///  - POINCARE_THROW_RUNTIME_UNLESS(cond, message): not a mistake but an outcome of a run: the
+///    state or an input left the set where a model is defined (a set-point at or above 1, a
+///    ball that an impact would send downward); throws std::runtime_error.
 ///  - POINCARE_DEMAND(cond): an internal invariant; always checked; aborts with a message.
 ///  - POINCARE_ASSERT(cond): an expensive internal invariant; checked in debug builds only.
 /// Messages say the function, what is wrong, where, expected against actual, and the fix.
+///
+/// The analysis tools that run simulations (ReturnMap, FindLimitCycle, the sweeps and basins)
+/// tell the two apart: a std::runtime_error thrown during a run is a failed simulation (a
+/// status with the message), a std::logic_error propagates (docs/architecture.md, "Errors").
 
 #include <sstream>
 #include <string>
@@ -24,6 +31,7 @@ std::string StrCat(const Args&... args) {
 }
 
 [[noreturn]] void ThrowLogicError(const std::string& message);
+[[noreturn]] void ThrowRuntimeError(const std::string& message);
 [[noreturn]] void Abort(const char* condition, const char* file, int line);
 
 /// The demangled name of a C++ type, for messages ("double", "poincare::HopperMode").
@@ -47,6 +55,14 @@ std::string FormatNumber(double value);
   do {                                                                         \
     if (!(condition)) {                                                        \
       ::poincare::internal::ThrowLogicError(                                   \
+          ::poincare::internal::StrCat(__VA_ARGS__));                          \
+    }                                                                          \
+  } while (false)
+
+#define POINCARE_THROW_RUNTIME_UNLESS(condition, ...)                          \
+  do {                                                                         \
+    if (!(condition)) {                                                        \
+      ::poincare::internal::ThrowRuntimeError(                                 \
           ::poincare::internal::StrCat(__VA_ARGS__));                          \
     }                                                                          \
   } while (false)

@@ -49,13 +49,13 @@ JugglingBall::JugglingBall(const Params& params) : params_(params) {
         const double alpha = c->get_numeric_parameter(0)[0];
         const double v = c->get_continuous_state()[1];
         const double v_new = -alpha * v + (1.0 + alpha) * pdot;
-        POINCARE_THROW_UNLESS(v_new > 0.0, "JugglingBall: guard 'impact' of system '",
-                              GetPathName(), "' at t = ", FormatNumber(c->get_time()),
-                              " s: the rebound velocity -alpha b' + (1 + alpha) p' = ",
-                              FormatNumber(v_new), " m/s (b' = ", FormatNumber(v),
-                              " m/s, p' = ", FormatNumber(pdot),
-                              " m/s from input 'paddle_velocity') must be > 0, or the ball "
-                              "stays on the paddle.");
+        POINCARE_THROW_RUNTIME_UNLESS(v_new > 0.0, "JugglingBall: guard 'impact' of system '",
+                                      GetPathName(), "' at t = ", FormatNumber(c->get_time()),
+                                      " s: the rebound velocity -alpha b' + (1 + alpha) p' = ",
+                                      FormatNumber(v_new), " m/s (b' = ", FormatNumber(v),
+                                      " m/s, p' = ", FormatNumber(pdot),
+                                      " m/s from input 'paddle_velocity') must be > 0, or the ball "
+                                      "stays on the paddle.");
         c->GetMutableContinuousState()[1] = v_new;
       });
 }

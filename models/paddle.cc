@@ -36,12 +36,12 @@ Paddle::Paddle(const Params& params) {
         "impact_velocity_" + std::to_string(i), 1,
         [this, state_port, command_port](const LeafContext& c, Eigen::VectorXd* y) {
           const double command = get_input_port(command_port).Eval(c)[0];
-          POINCARE_THROW_UNLESS(std::isfinite(command) && command > 0.0, "Paddle: system '",
-                                GetPathName(), "' at t = ", FormatNumber(c.get_time()),
-                                " s: the phase velocity command ", FormatNumber(command),
-                                " 1/s on input '", get_input_port(command_port).get_name(),
-                                "' must be > 0 (a ball needs an upward rebound). For the "
-                                "field (7) with A = B = 1 keep 2 pi kappa_2 < kappa_1.");
+          POINCARE_THROW_RUNTIME_UNLESS(std::isfinite(command) && command > 0.0, "Paddle: system '",
+                                        GetPathName(), "' at t = ", FormatNumber(c.get_time()),
+                                        " s: the phase velocity command ", FormatNumber(command),
+                                        " 1/s on input '", get_input_port(command_port).get_name(),
+                                        "' must be > 0 (a ball needs an upward rebound). For the "
+                                        "field (7) with A = B = 1 keep 2 pi kappa_2 < kappa_1.");
           (*y)[0] = CalcImpactVelocity({.restitution = c.get_numeric_parameter(0)[0],
                                         .gravity = c.get_numeric_parameter(1)[0]},
                                        get_input_port(state_port).Eval(c)[1], command);

@@ -123,13 +123,13 @@ void VerticalHopper::ApplyBottomReset(LeafContext* c) const {
   const double k = set_point_input_port().Eval(*c)[0];
   const double x_b = c->get_continuous_state()[0];
   const double t = c->get_time();
-  POINCARE_THROW_UNLESS(
+  POINCARE_THROW_RUNTIME_UNLESS(
       std::isfinite(k) && k < 1.0, "VerticalHopper: guard 'bottom' of system '", GetPathName(),
       "' at t = ", FormatNumber(t), " s: the set-point k_b = ", FormatNumber(k),
       " read from input port 'set_point' must be finite and < 1 (the decompression frequency "
       "omega_2 = omega (1 - k_b) e^(beta pi) / (1 - x_b) would be zero or negative). Keep the "
       "set-point below 1 (for the coupler of eq. 16: k_b + |k_s| < 1).");
-  POINCARE_THROW_UNLESS(
+  POINCARE_THROW_RUNTIME_UNLESS(
       x_b < 0.0, "VerticalHopper: guard 'bottom' of system '", GetPathName(), "' at t = ",
       FormatNumber(t), " s: the bottom is at x_b = ", FormatNumber(x_b),
       " m, but a bottom must have x_b < 0 (from x_b = 0 decompression never ends: the "
@@ -159,9 +159,9 @@ VerticalHopper::CycleRecord VerticalHopper::ReconstructCycle(const Params& p,
   if (x < 0.0 && v == 0.0) {  // at a bottom: decompression starts now
     r.mode = kDecompression;
     r.bottom_height = x;
-    r.bottom_time = t;
+    r.bottom_time_sec = t;
     r.thrust_factor = ThrustFactor(p, k, x);
-    r.period = CalcPeriod(p, k, x);
+    r.period_sec = CalcPeriod(p, k, x);
     return r;
   }
   POINCARE_THROW_UNLESS(!(x < 0.0 && v > 0.0), function, ": (x, x') = (", FormatNumber(x), ", ", FormatNumber(v),
@@ -196,8 +196,8 @@ VerticalHopper::CycleRecord VerticalHopper::ReconstructCycle(const Params& p,
   r.bottom_height = -liftoff_speed / (K - liftoff_speed);
   r.thrust_factor = ThrustFactor(p, k, r.bottom_height);
   const double t_d = (kPi - CompressionAngle(p)) / (p.omega * r.thrust_factor);
-  r.bottom_time = t - time_since_liftoff - t_d;
-  r.period = CalcPeriod(p, k, r.bottom_height);
+  r.bottom_time_sec = t - time_since_liftoff - t_d;
+  r.period_sec = CalcPeriod(p, k, r.bottom_height);
   return r;
 }
 
@@ -205,7 +205,7 @@ void VerticalHopper::WriteState(LeafContext* c, const InitialState& s) const {
   const CycleRecord r = ReconstructCycle(ReadParams(*c), s, c->get_time());
   c->SetContinuousState(Eigen::Vector2d(s.height, s.velocity));
   c->SetDiscreteState(0, Eigen::VectorXd::Constant(1, r.mode));
-  c->SetDiscreteState(1, Eigen::Vector4d(r.bottom_height, r.bottom_time, r.thrust_factor,
+  c->SetDiscreteState(1, Eigen::Vector4d(r.bottom_height, r.bottom_time_sec, r.thrust_factor,
                                          r.set_point));
 }
 
@@ -228,10 +228,10 @@ VerticalHopper::CycleRecord VerticalHopper::GetCycle(const Context& context) con
   CycleRecord r;
   r.mode = GetMode(c);
   r.bottom_height = d[0];
-  r.bottom_time = d[1];
+  r.bottom_time_sec = d[1];
   r.thrust_factor = d[2];
   r.set_point = d[3];
-  r.period = CalcPeriod(ReadParams(c), d[3], d[0]);
+  r.period_sec = CalcPeriod(ReadParams(c), d[3], d[0]);
   return r;
 }
 

@@ -91,10 +91,10 @@ class VerticalHopper final : public HybridSystem {
   struct CycleRecord {
     int mode = kFlight;
     double bottom_height = 0.0;   ///< x_b [m].
-    double bottom_time = 0.0;     ///< t_b [s].
+    double bottom_time_sec = 0.0; ///< t_b [s].
     double thrust_factor = 0.0;   ///< tau [-].
     double set_point = 0.0;       ///< k [m].
-    double period = 0.0;          ///< s_k(x_b) [s].
+    double period_sec = 0.0;      ///< s_k(x_b) [s].
   };
 
   /// @throws std::exception if a parameter is out of range.

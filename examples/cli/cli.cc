@@ -761,7 +761,7 @@ void PrintCycleReport(const DiagramEntry& entry, const ParameterValues& values,
   o << "  period            " << s.period_sec << " s\n"
     << "  residual          |P(x) - x| = " << std::setprecision(3) << s.residual_norm << " after "
     << s.num_iterations << " iterations, " << s.num_simulations << " simulations, "
-    << s.wall_time_in_seconds << " s\n"
+    << s.wall_time_sec << " s\n"
     << std::setprecision(12) << "  fixed point       on the section, node 0\n";
   for (int i = 0; i < s.fixed_point.size(); ++i)
     o << "    " << std::left << std::setw(24) << s.coordinate_names[i] << std::right << " "
@@ -919,7 +919,6 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
   // Signals stay caught until the results are written (so that no temporary file is left).
   const StopSignalGuard signals;
   const ParameterSweepResult result = SweepParameters(model->get_system(), *context, options);
-  if (!result.succeeded()) throw RunError{"sweep " + entry.name + ": " + result.error};
   int converged = 0;
   for (const SweepPoint& p : result.points) converged += p.computed && p.summary.converged ? 1 : 0;
   if (!args.csv.empty()) {
@@ -955,7 +954,7 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
   } else {
     out << "poincare sweep " << entry.name << " (" << DescribeValues(entry, values) << "): "
         << result.points.size() << " points on " << result.num_threads << " threads, "
-        << std::setprecision(3) << result.wall_time_in_seconds << " s\n";
+        << std::setprecision(3) << result.wall_time_sec << " s\n";
     for (const std::string& a : result.axis_names) out << std::setw(12) << a;
     out << std::setw(11) << "converged" << std::setw(18) << "period [s]" << std::setw(18)
         << "spectral radius" << std::setw(10) << "stable" << "\n";

@@ -82,7 +82,6 @@ void SweepTheGain(const poincare::Diagram& clock) {
   options.num_threads = 1;  // each point starts from the previous point's cycle
   const poincare::ParameterSweepResult result =
       poincare::SweepParameters(clock, *clock.CreateDefaultContext(), options);
-  if (!result.succeeded()) throw std::runtime_error(result.error);
 
   std::printf("gain K  v* [m/s]  mu        stable\n");
   for (const poincare::SweepPoint& point : result.points)

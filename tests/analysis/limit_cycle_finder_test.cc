@@ -3,6 +3,7 @@
 #include "poincare/analysis/limit_cycle_finder.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -362,34 +363,94 @@ TEST(LimitCycleFailureTest, DampedOscillatorWithoutKicksHasNoCycle) {
   EXPECT_THAT(summary.message, ::testing::HasSubstr("no limit cycle"));
 }
 
-TEST(LimitCycleFailureTest, InvalidOptionsAndNamesAreSummariesNotExceptions) {
+// Caller mistakes throw before any simulation (docs/architecture.md, "Errors"); the outcomes
+// of a search are summaries (the tests above).
+TEST(LimitCycleFailureTest, AMissingSectionThrowsAndSaysHowToSetOne) {
+  VanDerPol vdp(1.0);
+  auto context = vdp.CreateDefaultContext();
+  EXPECT_THAT([&] { FindLimitCycle(vdp, *context, LimitCycleFinderOptions{}); },
+              poincare::testing::ThrowsWithMessage(
+                  "FindLimitCycle\\(\\): LimitCycleFinderOptions::section is not set; use "
+                  "PoincareSection::AtGuard\\(\\)"));
+}
+
+TEST(LimitCycleFailureTest, ASectionNameThatDoesNotResolveThrows) {
   VanDerPol vdp(1.0);
   auto context = vdp.CreateDefaultContext();
   LimitCycleFinderOptions options;
-  LimitCycleSummary summary = FindLimitCycle(vdp, *context, options);
-  EXPECT_EQ(summary.termination_type, LimitCycleTermination::kInvalidOptions);
-  EXPECT_THAT(summary.message, ::testing::HasSubstr("LimitCycleFinderOptions::section is not set"));
-
   options.section = PoincareSection::AtGuard("bottom");
-  summary = FindLimitCycle(vdp, *context, options);
-  EXPECT_EQ(summary.termination_type, LimitCycleTermination::kInvalidOptions);
-  EXPECT_THAT(summary.message, ::testing::HasSubstr("no guard matches 'bottom'"));
-
+  EXPECT_THAT([&] { FindLimitCycle(vdp, *context, options); },
+              poincare::testing::ThrowsWithMessage("FindLimitCycle\\(\\): .*no guard matches "
+                                                   "'bottom'"));
   options.section = VanDerPolSection().AddContinuousCoordinate("z");
-  summary = FindLimitCycle(vdp, *context, options);
-  EXPECT_THAT(summary.message, ::testing::HasSubstr("no continuous-state element 'z'; its "
-                                                    "continuous states are 'x', 'y'"));
+  EXPECT_THAT([&] { FindLimitCycle(vdp, *context, options); },
+              poincare::testing::ThrowsWithMessage(
+                  "no continuous-state element 'z'; its continuous states are 'x', 'y'"));
+}
 
+TEST(LimitCycleFailureTest, AnInvalidToleranceThrowsWithTheFieldAndItsValue) {
+  VanDerPol vdp(1.0);
+  auto context = vdp.CreateDefaultContext();
+  LimitCycleFinderOptions options;
   options.section = VanDerPolSection();
   options.residual_tolerance = -1.0;
-  summary = FindLimitCycle(vdp, *context, options);
-  EXPECT_THAT(summary.message,
-              ::testing::HasSubstr("LimitCycleFinderOptions::residual_tolerance must be > 0"));
+  EXPECT_THAT([&] { FindLimitCycle(vdp, *context, options); },
+              poincare::testing::ThrowsWithMessage(
+                  "LimitCycleFinderOptions::residual_tolerance must be > 0; it is -1"));
+}
 
-  options.residual_tolerance = 1e-10;
+TEST(LimitCycleFailureTest, AnInitialGuessOfAnotherSizeThrowsBeforeAnySimulation) {
+  VanDerPol vdp(1.0);
+  auto context = vdp.CreateDefaultContext();
+  LimitCycleFinderOptions options;
+  options.section = VanDerPolSection();
   options.initial_guess = Eigen::Vector2d(1.0, 2.0);
-  summary = FindLimitCycle(vdp, *context, options);
-  EXPECT_THAT(summary.message, ::testing::HasSubstr("initial_guess has 2 elements"));
+  EXPECT_THAT([&] { FindLimitCycle(vdp, *context, options); },
+              poincare::testing::ThrowsWithMessage(
+                  "initial_guess has 2 elements; the section's coordinates are 1: 'x'"));
+}
+
+// Van der Pol whose derivative throws once x passes `limit`: a std::logic_error stands for
+// a mistake in a model, a std::runtime_error for a state that left the model's domain.
+template <typename Error>
+class ThrowingVanDerPol final : public LeafSystem {
+ public:
+  explicit ThrowingVanDerPol(double limit) : limit_(limit) {
+    DeclareContinuousState(Eigen::Vector2d(2.0, 0.0), {"x", "y"});
+  }
+
+ private:
+  void DoCalcTimeDerivatives(const LeafContext& c, DerivativeOutput* xdot) const final {
+    const double x = c.get_continuous_state()[0], y = c.get_continuous_state()[1];
+    if (x < limit_) throw Error("the model fails below x = limit");
+    (*xdot)[0] = y;
+    (*xdot)[1] = (1.0 - x * x) * y - x;
+  }
+  double limit_;
+};
+
+TEST(LimitCycleFailureTest, AModelsLogicErrorDuringARunPropagates) {
+  // The cycle's x reaches -2.0086 (the mu = 1 Van der Pol cycle's amplitude): limit -1.
+  ThrowingVanDerPol<std::logic_error> model(-1.0);
+  auto context = model.CreateDefaultContext();
+  LimitCycleFinderOptions options;
+  options.section = VanDerPolSection();
+  EXPECT_THAT([&] { FindLimitCycle(model, *context, options); },
+              poincare::testing::ThrowsWithMessage("ReturnMap: .*the model fails below x = limit"));
+}
+
+TEST(LimitCycleFailureTest, AModelsRuntimeErrorDuringARunIsAFailedSimulation) {
+  ThrowingVanDerPol<std::runtime_error> model(-1.0);
+  auto context = model.CreateDefaultContext();
+  LimitCycleFinderOptions options;
+  options.section = VanDerPolSection();
+  const LimitCycleSummary summary = FindLimitCycle(model, *context, options);
+  EXPECT_EQ(summary.termination_type, LimitCycleTermination::kFailure);
+  EXPECT_THAT(summary.message, ::testing::HasSubstr("the simulation threw: "));
+  EXPECT_THAT(summary.message, ::testing::HasSubstr("the model fails below x = limit"));
+}
+
+TEST(LimitCycleFailureTest, ADefaultSummarySaysTheFinderWasNotCalled) {
   EXPECT_EQ(LimitCycleSummary().message, "FindLimitCycle was not called.");
   EXPECT_EQ(LimitCycleSummary().num_iterations, -1);
 }

@@ -57,7 +57,6 @@ TEST(ParameterSweepTest, AStoppedSweepKeepsTheComputedPointsOnly) {
     c->GetMutableLeafContext(0).SetNumericParameter(0, p);
   };
   const ParameterSweepResult result = SweepParameters(vdp, *context, options);
-  ASSERT_TRUE(result.succeeded()) << result.error;
   EXPECT_TRUE(result.stopped);
   EXPECT_EQ(result.num_computed(), 4);
   for (int k = 0; k < 10; ++k) EXPECT_EQ(result.points[k].computed, k < 4) << k;
@@ -75,7 +74,6 @@ TEST(ParameterSweepTest, VanDerPolPeriodAlongMuWithContinuation) {
   auto context = vdp.CreateDefaultContext();
   const ParameterSweepResult result =
       SweepParameters(vdp, *context, VanDerPolSweep(SweepAxis::Linspace(0.5, 2.0, 4), 1));
-  ASSERT_TRUE(result.succeeded()) << result.error;
   ASSERT_EQ(result.points.size(), 4u);
   for (const SweepPoint& p : result.points) EXPECT_TRUE(p.summary.converged) << p.message;
   // mu = 1: T = 6.663286859323130189 s (Amore, arXiv:2111.12198); the period grows with mu.
@@ -110,7 +108,7 @@ TEST(ParameterSweepTest, OneAndTwoThreadsAgree) {
   }
 }
 
-TEST(ParameterSweepTest, SimulationModeAndErrors) {
+TEST(ParameterSweepTest, SimulationModeTabulatesTheFinalStates) {
   VanDerPol vdp(1.0);
   vdp.set_name("van_der_pol");
   auto context = vdp.CreateDefaultContext();
@@ -119,16 +117,34 @@ TEST(ParameterSweepTest, SimulationModeAndErrors) {
   options.duration_sec = 1.0;
   options.axes.push_back({.name = "mu", .values = {0.0, 1.0}});
   const ParameterSweepResult result = SweepParameters(vdp, *context, options);
-  ASSERT_TRUE(result.succeeded()) << result.error;
   // mu = 0: the harmonic oscillator from (2, 0), x(1) = 2 cos 1.
   EXPECT_NEAR(result.points[0].final_state[0], 2.0 * std::cos(1.0), 1e-8);
   EXPECT_THAT(result.ToCsv(), ::testing::StartsWith("mu,succeeded,end_time_sec,x,y,message\n"));
+}
 
-  options.axes[0].name = "omega";
-  const ParameterSweepResult bad = SweepParameters(vdp, *context, options);
-  EXPECT_FALSE(bad.succeeded());
-  EXPECT_THAT(bad.error, ::testing::HasSubstr("there is no numeric parameter 'omega'. The numeric "
-                                              "parameters of 'van_der_pol' are 'mu'"));
+TEST(ParameterSweepTest, AnAxisThatNamesNoParameterThrowsAndListsTheParameters) {
+  VanDerPol vdp(1.0);
+  vdp.set_name("van_der_pol");
+  auto context = vdp.CreateDefaultContext();
+  ParameterSweepOptions options;
+  options.mode = SweepMode::kSimulation;
+  options.axes.push_back({.name = "omega", .values = {0.0, 1.0}});
+  EXPECT_THAT([&] { SweepParameters(vdp, *context, options); },
+              poincare::testing::ThrowsWithMessage(
+                  "SweepParameters\\(\\): .*there is no numeric parameter 'omega'. The numeric "
+                  "parameters of 'van_der_pol' are 'mu'"));
+}
+
+TEST(ParameterSweepTest, InvalidOptionsThrowWithTheField) {
+  VanDerPol vdp(1.0);
+  auto context = vdp.CreateDefaultContext();
+  ParameterSweepOptions options;
+  options.mode = SweepMode::kSimulation;
+  options.axes.push_back({.name = "mu", .values = {1.0}});
+  options.num_threads = -2;
+  EXPECT_THAT([&] { SweepParameters(vdp, *context, options); },
+              poincare::testing::ThrowsWithMessage(
+                  "SweepParameters\\(\\): .*num_threads must be >= 0"));
 }
 
 // Section 3.4: spectral radius against k_s at k_b = -2. Map (17) loses stability at
@@ -146,7 +162,6 @@ TEST(SectionThreeFourTest, StabilityAgainstKsOnMap17AndTheExactMap) {
     options.finder.template_on_section = true;
     options.num_threads = 2;
     const ParameterSweepResult r = SweepParameters(system, *context, options);
-    ASSERT_TRUE(r.succeeded()) << r.error;
     for (const SweepPoint& p : r.points) ASSERT_TRUE(p.summary.converged) << p.message;
     EXPECT_NEAR(r.points[0].summary.spectral_radius, 1.0, 1e-6);  // k_s = 0: neutral
     const bool paper = map == HopperReturnMapSystem::Map::kPaper;
@@ -181,7 +196,6 @@ TEST(SectionThreeFourTest, TheDiagramLosesStabilityWhereTheExactMapDoesNotMap17)
   options.finder.initial_guess = figure2.fixed_point;
   options.num_threads = 2;
   const ParameterSweepResult r = SweepParameters(hoppers.get_diagram(), *context, options);
-  ASSERT_TRUE(r.succeeded()) << r.error;
   ASSERT_TRUE(r.points[0].summary.converged) << r.points[0].message;
   ASSERT_TRUE(r.points[1].summary.converged) << r.points[1].message;
   HopperReturnMapSystem::Params exact;
@@ -224,7 +238,6 @@ TEST(SectionThreeFourTest, JugglerStabilityRangeOnMap10AndTheDiagram) {
       .AddContinuousCoordinate("ball2/bdot")
       .AddDiscreteCoordinate("phase2", 0, 0, DiscreteCoordinateKind::kTimeRelative);
   const ParameterSweepResult on_diagram = SweepParameters(juggler.get_diagram(), *context, options);
-  ASSERT_TRUE(on_map.succeeded() && on_diagram.succeeded());
   for (size_t k = 0; k < kappa_2.size(); ++k) {
     ASSERT_TRUE(on_map.points[k].summary.converged) << on_map.points[k].message;
     ASSERT_TRUE(on_diagram.points[k].summary.converged) << on_diagram.points[k].message;
@@ -262,7 +275,6 @@ TEST(BasinSamplerTest, VanDerPolStartsAllReachTheCycle) {
   EXPECT_EQ(no_return.samples[0].cycle, BasinSample::kNoReturn);
   EXPECT_THAT(no_return.samples[0].message, ::testing::HasSubstr("no return"));
   const BasinResult result = sampler.Sample(*cycle_context);
-  ASSERT_TRUE(result.succeeded()) << result.error;
   ASSERT_EQ(result.samples.size(), 5u);
   // Even the start next to the (unstable) equilibrium at the origin spirals out to the cycle,
   // only later.
@@ -294,7 +306,6 @@ TEST(BasinSamplerTest, RandomJugglerStartsEndOutOfPhase) {
   options.tolerance = 1e-8;
   options.max_crossings = 300;
   const BasinResult result = BasinSampler(map, options).Sample(*context);
-  ASSERT_TRUE(result.succeeded()) << result.error;
   EXPECT_EQ(result.counts[0], 12);
   // Same seed, same starts, whatever the threads.
   options.num_threads = 1;

@@ -158,17 +158,14 @@ TEST(PeriodicRiccatiTest, HybridSolutionJumpsAsEtaTransposePEta) {
   EXPECT_THAT(lin.CalcMonodromy(riccati.MakeGainFunction()), IsNear(s.monodromy_matrix, 1e-8));
 }
 
-TEST(PeriodicRiccatiTest, InvalidWeightsAreASummaryNotAnException) {
+TEST(PeriodicRiccatiTest, InvalidWeightsThrowAndSayWhichAndWhatWasExpected) {
   const TransverseLinearization lin = test::MakeCartPoleLinearization();
   PeriodicRiccatiOptions options = MakeOptions();
   options.state_weight = Eigen::Matrix2d::Identity();
-  const PeriodicRiccati riccati(lin, options);
-  EXPECT_EQ(riccati.summary().termination_type, PeriodicRiccatiTermination::kInvalidOptions);
-  EXPECT_FALSE(riccati.summary().converged);
-  EXPECT_THAT(riccati.summary().message,
-              HasSubstr("state_weight is 2 x 2; expected a finite symmetric 3 x 3 matrix"));
-  EXPECT_THAT([&] { riccati.CalcCostToGo(0, 0.0); },
-              poincare::testing::ThrowsWithMessage("there is no solution"));
+  EXPECT_THAT([&] { const PeriodicRiccati riccati(lin, options); },
+              poincare::testing::ThrowsWithMessage(
+                  "PeriodicRiccati: invalid options: .*state_weight is 2 x 2; expected a finite "
+                  "symmetric 3 x 3 matrix"));
 }
 
 TEST(PeriodicRiccatiTest, NoConvergenceWithinTheIterationLimitIsReported) {

@@ -81,7 +81,7 @@ TEST(StateReturnTest, ACounterThatActsOnTheFlowIsNamedAndNoCycleIsCertified) {
   EXPECT_THAT(s.message, HasSubstr("PoincareSection::IgnoreInStateCheck()"));
 }
 
-TEST(StateReturnTest, IgnoredElementsAreLeftOutAndUnknownNamesAreInvalidOptions) {
+TEST(StateReturnTest, IgnoredElementsAreLeftOutAndUnknownNamesThrow) {
   BookkeepingOscillator osc(/*counter_gain=*/0.2);
   auto context = osc.CreateDefaultContext();
   LimitCycleFinderOptions options = KickOptions();
@@ -91,11 +91,10 @@ TEST(StateReturnTest, IgnoredElementsAreLeftOutAndUnknownNamesAreInvalidOptions)
   EXPECT_THAT(s.state_check.message, HasSubstr("d0[0] (ignored)"));
 
   options.section.IgnoreInStateCheck("odometer");
-  const LimitCycleSummary bad = FindLimitCycle(osc, *context, options);
-  EXPECT_EQ(bad.termination_type, LimitCycleTermination::kInvalidOptions);
-  EXPECT_THAT(bad.message, HasSubstr("'odometer' (given to IgnoreInStateCheck() of guard 'kick') "
-                                     "is no state element"));
-  EXPECT_THAT(bad.message, HasSubstr("'x', 'v', 'd0', 'a0', 'a1'"));
+  EXPECT_THAT([&] { FindLimitCycle(osc, *context, options); },
+              poincare::testing::ThrowsWithMessage(
+                  "'odometer' \\(given to IgnoreInStateCheck\\(\\) of guard 'kick'\\) is no "
+                  "state element.*'x', 'v', 'd0', 'a0', 'a1'"));
 }
 
 }  // namespace

@@ -249,9 +249,12 @@ TEST(SimplestWalkerCycleTest, AnEmbeddingThatChangesACoordinateIsRefused) {
     x[0] += 0.1;  // th is a coordinate
     c->SetContinuousStateVector(x);
   });
-  const LimitCycleSummary s = FindLimitCycle(walker, *context, options);
-  EXPECT_EQ(s.termination_type, LimitCycleTermination::kFailure);
-  EXPECT_THAT(s.message, HasSubstr("the embedding of guard 'heelstrike' changed the coordinate 'th'"));
+  // A mistake in the embedding, not an outcome of the search: it throws (architecture.md,
+  // "Errors").
+  EXPECT_THAT([&] { FindLimitCycle(walker, *context, options); },
+              poincare::testing::ThrowsWithMessage(
+                  "the embedding of guard 'heelstrike' changed the coordinate 'th' from 0.2 to "
+                  "0.30000000000000004"));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -122,7 +122,7 @@ TEST(CoupledHoppersTest, SimulatedSectionMapMatchesTheExactClosedForm) {
   // State at hop b (before its reset): (T_1 = duration of the cycle a->b, phi_2, T_2,
   // k_1 = the set-point of the cycle a->b, k_2 = hopper 2's current set-point).
   models::Vector5d x;
-  x << T1_a, phi_b, b2.period, a1.set_point, b2.set_point;
+  x << T1_a, phi_b, b2.period_sec, a1.set_point, b2.set_point;
   (void)a2;
   (void)phi_a;
   hoppers.SimulateHops(&simulator, 1);
@@ -132,9 +132,9 @@ TEST(CoupledHoppersTest, SimulatedSectionMapMatchesTheExactClosedForm) {
       models::CalcExactCoupledReturnMap(hp, {.k_b = -2.0, .k_s = 0.1}, x);
   // The map's state just before hopper 1's next reset: T_1' = s_{k_1'}(x_b') = period of
   // the cycle started at b; phi_2'; T_2' = hopper 2's current period; k_1' and k_2'.
-  EXPECT_NEAR(predicted[0], b1.period, 1e-9);
+  EXPECT_NEAR(predicted[0], b1.period_sec, 1e-9);
   EXPECT_NEAR(predicted[1], phi_c, 1e-9);
-  EXPECT_NEAR(predicted[2], c2.period, 1e-9);
+  EXPECT_NEAR(predicted[2], c2.period_sec, 1e-9);
   EXPECT_NEAR(predicted[3], b1.set_point, 1e-12);
   EXPECT_NEAR(predicted[4], c2.set_point, 1e-12);
 }
@@ -155,7 +155,7 @@ TEST(CoupledHoppersTest, EstimatorCrossingTimeEqualsHopperBottomTime) {
   hoppers.SimulateHops(&simulator, 5);
   for (int i : {1, 2})
     EXPECT_EQ(hoppers.get_estimator(i).GetCrossingState(simulator.get_context())[0],
-              hoppers.get_hopper(i).GetCycle(simulator.get_context()).bottom_time);
+              hoppers.get_hopper(i).GetCycle(simulator.get_context()).bottom_time_sec);
 }
 
 TEST(CoupledHoppersTest, SetPointsThatCanReachOneAreRejected) {

@@ -123,7 +123,7 @@ TEST(VerticalHopperTest, BottomResetRecordsTheCycleAndThrustFactor) {
   simulator.AdvanceTo(100.0);
   const VerticalHopper::CycleRecord cycle = hopper.GetCycle(simulator.get_context());
   EXPECT_EQ(cycle.mode, VerticalHopper::kDecompression);
-  EXPECT_EQ(cycle.bottom_time, simulator.get_context().get_time());
+  EXPECT_EQ(cycle.bottom_time_sec, simulator.get_context().get_time());
   EXPECT_EQ(cycle.set_point, k);
   // tau = (1 - k_b) e^(beta pi) / (1 - x_b) (section 3.1).
   EXPECT_NEAR(cycle.thrust_factor,
@@ -147,7 +147,7 @@ TEST(VerticalHopperTest, ReconstructedBottomOfAFlightStateMatchesSimulation) {
     const auto r = VerticalHopper::ReconstructCycle(
         {}, {.height = x[0], .velocity = x[1], .set_point = k}, t);
     EXPECT_NEAR(r.bottom_height, x_b, 1e-9);
-    EXPECT_NEAR(r.bottom_time, 0.0, 1e-9);
+    EXPECT_NEAR(r.bottom_time_sec, 0.0, 1e-9);
   }
 }
 
@@ -168,7 +168,7 @@ TEST(VerticalHopperTest, ReconstructedBottomOfACompressionStateMatchesSimulation
       VerticalHopper::ReconstructCycle({}, {.height = x[0], .velocity = x[1], .set_point = k}, t);
   EXPECT_EQ(r.mode, VerticalHopper::kCompression);
   EXPECT_NEAR(r.bottom_height, x_b, 1e-9);
-  EXPECT_NEAR(r.bottom_time, 0.0, 1e-9);
+  EXPECT_NEAR(r.bottom_time_sec, 0.0, 1e-9);
 }
 
 TEST(VerticalHopperTest, SetPointAtOrAboveOneIsRejectedAtTheBottom) {

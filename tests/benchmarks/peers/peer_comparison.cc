@@ -142,7 +142,7 @@ class HandHoppers {
       const auto r = models::VerticalHopper::ReconstructCycle(
           {.omega = p.hopper.omega, .beta = p.hopper.beta, .gravity = p.hopper.gravity},
           p.initial_states[i], 0.0);
-      h_[i] = {r.mode, r.bottom_height, r.bottom_time, r.thrust_factor, r.set_point};
+      h_[i] = {r.mode, r.bottom_height, r.bottom_time_sec, r.thrust_factor, r.set_point};
     }
   }
   Eigen::VectorXd InitialState() const {

@@ -71,7 +71,8 @@ const internal::DerivativePlan* Context::MakeDerivativePlan() const {
   return root_->plan.get();
 }
 
-void Context::ResolveInput(int index, bool honor_fixed, internal::InputSlot* slot) const {
+void Context::ResolveInput(InputPortIndex index, bool honor_fixed,
+                           internal::InputSlot* slot) const {
   if (honor_fixed && has_fixed_input_[index]) {
     slot->fixed_vector = &fixed_vector_inputs_[index];
     slot->fixed_abstract = fixed_abstract_inputs_[index].get();
@@ -127,7 +128,8 @@ const Context& Context::GetRootContext() const {
   return *context;
 }
 
-void Context::FixInputPortValue(int index, const Eigen::Ref<const Eigen::VectorXd>& value) {
+void Context::FixInputPortValue(InputPortIndex index,
+                                const Eigen::Ref<const Eigen::VectorXd>& value) {
   const InputPort& port = system_->get_input_port(index);
   POINCARE_THROW_UNLESS(port.get_data_type() == PortDataType::kVector,
                         "Context::FixInputPortValue(): ", port.GetDescription(),
@@ -150,7 +152,8 @@ void Context::FixInputPortValue(int index, const Eigen::Ref<const Eigen::VectorX
   InvalidateInput(index);
 }
 
-void Context::FixInputPortAbstractValue(int index, std::unique_ptr<AbstractValue> value) {
+void Context::FixInputPortAbstractValue(InputPortIndex index,
+                                        std::unique_ptr<AbstractValue> value) {
   const InputPort& port = system_->get_input_port(index);
   POINCARE_THROW_UNLESS(value != nullptr, "Context::FixInputPortAbstractValue(): the value for ",
                         port.GetDescription(), " is null.");
@@ -171,7 +174,7 @@ void Context::FixInputPortAbstractValue(int index, std::unique_ptr<AbstractValue
   InvalidateInput(index);
 }
 
-bool Context::has_fixed_input(int index) const {
+bool Context::has_fixed_input(InputPortIndex index) const {
   return index >= 0 && index < static_cast<int>(has_fixed_input_.size()) &&
          has_fixed_input_[index] != 0;
 }
@@ -185,13 +188,13 @@ void Context::CopyFixedInputsFrom(const Context& other) {
   }
 }
 
-const Eigen::VectorXd& Context::EvalVectorInputSlow(int index) const {
+const Eigen::VectorXd& Context::EvalVectorInputSlow(InputPortIndex index) const {
   if (has_fixed_input_[index]) return fixed_vector_inputs_[index];
   if (parent_ != nullptr) return parent_->EvalSubsystemVectorInput(index_in_parent_, index);
   ThrowUnconnectedInput(index);
 }
 
-const AbstractValue& Context::EvalAbstractInput(int index) const {
+const AbstractValue& Context::EvalAbstractInput(InputPortIndex index) const {
   if (!input_slots_.empty()) {
     const internal::InputSlot& s = input_slots_[index];
     if (s.entry != nullptr) {
@@ -205,13 +208,13 @@ const AbstractValue& Context::EvalAbstractInput(int index) const {
   ThrowUnconnectedInput(index);
 }
 
-bool Context::HasInputValue(int index) const {
+bool Context::HasInputValue(InputPortIndex index) const {
   if (has_fixed_input_[index]) return true;
   if (parent_ != nullptr) return parent_->SubsystemInputHasValue(index_in_parent_, index);
   return false;
 }
 
-void Context::CheckOutputKind(int index, bool vector) const {
+void Context::CheckOutputKind(OutputPortIndex index, bool vector) const {
   const OutputPort& port = system_->get_output_port(index);  // throws if out of range
   if ((port.get_data_type() == PortDataType::kVector) == vector) return;
   internal::ThrowLogicError(internal::StrCat(
@@ -222,7 +225,7 @@ void Context::CheckOutputKind(int index, bool vector) const {
       "."));
 }
 
-void Context::ThrowUnconnectedInput(int index) const {
+void Context::ThrowUnconnectedInput(InputPortIndex index) const {
   const InputPort& port = system_->get_input_port(index);
   internal::ThrowLogicError(internal::StrCat(
       "Context: ", port.GetDescription(),

@@ -40,6 +40,7 @@
 #include <Eigen/Core>
 
 #include "poincare/framework/abstract_value.h"
+#include "poincare/framework/type_safe_index.h"
 
 namespace poincare {
 
@@ -97,13 +98,13 @@ struct CacheSlot {
 struct InputSlot {
   CacheSlot* entry = nullptr;           // an output of a leaf (possibly through diagrams)
   const LeafContext* owner = nullptr;   // the leaf that owns `entry`
-  int cache_index = -1;
+  CacheEntryIndex cache_index;
   const Eigen::VectorXd* fixed_vector = nullptr;  // or a fixed value
   const AbstractValue* fixed_abstract = nullptr;
 };
 
 // Computes `slot` (cache entry `cache_index` of `owner`); defined in leaf_context.cc.
-void ComputeCacheSlot(const LeafContext& owner, int cache_index);
+void ComputeCacheSlot(const LeafContext& owner, CacheEntryIndex cache_index);
 
 }  // namespace internal
 
@@ -149,16 +150,16 @@ class Context {
 
   /// Fixes the value of vector input port `index`, overriding any connection.
   /// @throws std::exception if the port is abstract or the size differs.
-  void FixInputPortValue(int index, const Eigen::Ref<const Eigen::VectorXd>& value);
+  void FixInputPortValue(InputPortIndex index, const Eigen::Ref<const Eigen::VectorXd>& value);
   /// Fixes the value of abstract input port `index`.
   /// @throws std::exception if the port is a vector port or the type differs.
-  void FixInputPortAbstractValue(int index, std::unique_ptr<AbstractValue> value);
+  void FixInputPortAbstractValue(InputPortIndex index, std::unique_ptr<AbstractValue> value);
   template <typename T>
-  void FixInputPortAbstractValue(int index, T value) {
+  void FixInputPortAbstractValue(InputPortIndex index, T value) {
     FixInputPortAbstractValue(index, AbstractValue::Make<T>(std::move(value)));
   }
   /// True if input `index` has a fixed value in this context.
-  bool has_fixed_input(int index) const;
+  bool has_fixed_input(InputPortIndex index) const;
 
   /// Caching on (the default) or off for the whole context tree: with caching off every
   /// evaluation recomputes (for debugging prerequisites; results must not change).
@@ -196,7 +197,7 @@ class Context {
   bool is_root() const { return parent_ == nullptr; }
 
   // Evaluation machinery. Prefer InputPort::Eval() and OutputPort::Eval().
-  const Eigen::VectorXd& EvalVectorInput(int index) const {
+  const Eigen::VectorXd& EvalVectorInput(InputPortIndex index) const {
     if (!input_slots_.empty()) {
       const internal::InputSlot& s = input_slots_[index];
       if (s.entry != nullptr) {
@@ -207,25 +208,25 @@ class Context {
     }
     return EvalVectorInputSlow(index);
   }
-  const AbstractValue& EvalAbstractInput(int index) const;
-  bool HasInputValue(int index) const;
-  virtual const Eigen::VectorXd& EvalVectorOutput(int index) const = 0;
-  virtual const AbstractValue& EvalAbstractOutput(int index) const = 0;
+  const AbstractValue& EvalAbstractInput(InputPortIndex index) const;
+  bool HasInputValue(InputPortIndex index) const;
+  virtual const Eigen::VectorXd& EvalVectorOutput(OutputPortIndex index) const = 0;
+  virtual const AbstractValue& EvalAbstractOutput(OutputPortIndex index) const = 0;
 
  protected:
   explicit Context(const System* system);
   void CopyFixedInputsFrom(const Context& other);
   // The value of input `index` changed (a fixed value, or an upstream output).
-  virtual void InvalidateInput(int index) const = 0;
+  virtual void InvalidateInput(InputPortIndex index) const = 0;
   // Copies the values of `other` (same system) without re-resolving inputs.
   virtual void DoSetFrom(const Context& other) = 0;
   // Sets the state of a non-root context through its leaves (invalidation walks).
   virtual void SetContinuousStateThroughLeaves(const Eigen::Ref<const Eigen::VectorXd>& x) = 0;
   // Points `slot` at output `port` of this context (through exported outputs).
-  virtual void ResolveOutput(int port, internal::InputSlot* slot) const = 0;
+  virtual void ResolveOutput(OutputPortIndex port, internal::InputSlot* slot) const = 0;
   // Points `slot` at whatever feeds input `index` of this context; honours fixed values
   // (overriding connections) when `honor_fixed`.
-  void ResolveInput(int index, bool honor_fixed, internal::InputSlot* slot) const;
+  void ResolveInput(InputPortIndex index, bool honor_fixed, internal::InputSlot* slot) const;
   // Registers the flattened leaves; called by constructors.
   void SetLeaves(std::vector<LeafContext*> leaves, std::vector<int> offsets) {
     leaves_ = std::move(leaves);
@@ -240,7 +241,7 @@ class Context {
   virtual void AttachToRoot(internal::ContextRoot* root, int xc_offset) = 0;
 
   const DiagramContext* parent_context() const { return parent_; }
-  int index_in_parent() const { return index_in_parent_; }
+  SubsystemIndex index_in_parent() const { return index_in_parent_; }
   internal::ContextRoot& root_data() const { return *root_; }
   int xc_offset() const { return xc_offset_; }
 
@@ -259,16 +260,16 @@ class Context {
     for (int i = 0; i < num_xc_; ++i) to[i] = x[i];
     root_->Bump(internal::kEpochContinuous);
   }
-  [[noreturn]] void ThrowUnconnectedInput(int index) const;
+  [[noreturn]] void ThrowUnconnectedInput(InputPortIndex index) const;
   const internal::DerivativePlan* MakeDerivativePlan() const;
   // Throws unless output `index` exists and holds vectors (`vector`) or abstract values
   // (EvalVectorOutput(), EvalAbstractOutput()).
-  void CheckOutputKind(int index, bool vector) const;
-  const Eigen::VectorXd& EvalVectorInputSlow(int index) const;
+  void CheckOutputKind(OutputPortIndex index, bool vector) const;
+  const Eigen::VectorXd& EvalVectorInputSlow(InputPortIndex index) const;
 
   const System* system_;
   const DiagramContext* parent_ = nullptr;
-  int index_in_parent_ = -1;
+  SubsystemIndex index_in_parent_;
   internal::ContextRoot* root_ = nullptr;
   std::unique_ptr<internal::ContextRoot> owned_root_;  // set on a root
   int xc_offset_ = 0;  // of this context's state in the root's vector

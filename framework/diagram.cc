@@ -95,7 +95,7 @@ bool Diagram::HasSubsystemNamed(std::string_view name) const {
   return false;
 }
 
-bool Diagram::HasDirectFeedthrough(int input_port, int output_port) const {
+bool Diagram::HasDirectFeedthrough(InputPortIndex input_port, OutputPortIndex output_port) const {
   get_input_port(input_port);
   get_output_port(output_port);
   return feedthrough_[input_port][output_port] != 0;

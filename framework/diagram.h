@@ -23,27 +23,27 @@ class Diagram final : public System {
  public:
   /// A port of a direct subsystem.
   struct PortLocator {
-    int subsystem = -1;
-    int port = -1;
+    SubsystemIndex subsystem;
+    int port = -1;  ///< An input or an output port of `subsystem`, as the container says.
   };
   /// Where an input of a direct subsystem gets its value: an output of a sibling, or an
   /// input port of this diagram (exported).
   struct InputSource {
     bool from_diagram_input = false;
-    int subsystem = -1;  ///< The sibling, if !from_diagram_input.
+    SubsystemIndex subsystem;  ///< The sibling, if !from_diagram_input.
     int port = -1;       ///< The sibling's output port, or this diagram's input port.
   };
 
   ~Diagram() override;
 
   int num_subsystems() const { return static_cast<int>(subsystems_.size()); }
-  const System& get_subsystem(int index) const { return *subsystems_.at(index); }
+  const System& get_subsystem(SubsystemIndex index) const { return *subsystems_.at(index); }
   /// @throws std::exception if there is no direct subsystem `name` (lists the names).
   const System& GetSubsystemByName(std::string_view name) const;
   bool HasSubsystemNamed(std::string_view name) const;
 
   int num_continuous_states() const final { return num_xc_; }
-  bool HasDirectFeedthrough(int input_port, int output_port) const final;
+  bool HasDirectFeedthrough(InputPortIndex input_port, OutputPortIndex output_port) const final;
   void GetLeafSystems(std::vector<const LeafSystem*>* leaves) const final;
 
   /// The context of `subsystem` (a system anywhere inside this diagram) within
@@ -53,19 +53,26 @@ class Diagram final : public System {
   Context& GetMutableSubsystemContext(const System& subsystem, Context* context) const;
 
   // Topology, for DiagramContext, graph export and analysis.
-  const InputSource& get_input_source(int subsystem, int input_port) const {
+  const InputSource& get_input_source(SubsystemIndex subsystem, InputPortIndex input_port) const {
     return input_sources_[subsystem][input_port];
   }
-  const std::vector<PortLocator>& get_exported_input_destinations(int input_port) const {
+  /// The subsystem inputs that diagram input `input_port` feeds.
+  const std::vector<PortLocator>& get_exported_input_destinations(
+      InputPortIndex input_port) const {
     return exported_inputs_[input_port];
   }
-  const PortLocator& get_exported_output_source(int output_port) const {
+  /// The subsystem output that diagram output `output_port` is.
+  const PortLocator& get_exported_output_source(OutputPortIndex output_port) const {
     return exported_outputs_[output_port];
   }
-  const std::vector<PortLocator>& get_output_destinations(int subsystem, int port) const {
+  /// The subsystem inputs that output `port` of `subsystem` feeds.
+  const std::vector<PortLocator>& get_output_destinations(SubsystemIndex subsystem,
+                                                          OutputPortIndex port) const {
     return output_destinations_[subsystem][port];
   }
-  const std::vector<int>& get_output_exports(int subsystem, int port) const {
+  /// The diagram outputs that output `port` of `subsystem` is exported as.
+  const std::vector<OutputPortIndex>& get_output_exports(SubsystemIndex subsystem,
+                                                         OutputPortIndex port) const {
     return output_exports_[subsystem][port];
   }
   const std::vector<int>& leaf_continuous_state_offsets() const { return leaf_xc_offsets_; }
@@ -99,7 +106,7 @@ class Diagram final : public System {
   std::vector<std::vector<PortLocator>> exported_inputs_;
   std::vector<PortLocator> exported_outputs_;
   std::vector<std::vector<std::vector<PortLocator>>> output_destinations_;
-  std::vector<std::vector<std::vector<int>>> output_exports_;
+  std::vector<std::vector<std::vector<OutputPortIndex>>> output_exports_;
   std::vector<std::vector<char>> feedthrough_;  // [input][output]
   std::vector<const LeafSystem*> leaves_;
   std::vector<int> leaf_xc_offsets_;

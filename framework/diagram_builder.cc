@@ -38,8 +38,8 @@ std::vector<const System*> DiagramBuilder::GetSystems() const {
   return result;
 }
 
-int DiagramBuilder::IndexOf(const System& system, const char* function,
-                            const PortBase& port) const {
+SubsystemIndex DiagramBuilder::IndexOf(const System& system, const char* function,
+                                       const PortBase& port) const {
   for (int i = 0; i < static_cast<int>(systems_.size()); ++i)
     if (systems_[i].get() == &system) return i;
   internal::ThrowLogicError(internal::StrCat(
@@ -90,7 +90,7 @@ void DiagramBuilder::Connect(const OutputPort& source, const InputPort& destinat
   connections_.push_back({{from, source.get_index()}, {to, destination.get_index()}});
 }
 
-int DiagramBuilder::ExportInput(const InputPort& input, std::string name) {
+InputPortIndex DiagramBuilder::ExportInput(const InputPort& input, std::string name) {
   ThrowIfBuilt("ExportInput()");
   const int index = IndexOf(input.get_system(), "ExportInput()", input);
   if (name.empty()) name = input.get_name();
@@ -121,7 +121,7 @@ void DiagramBuilder::ConnectInput(std::string_view diagram_input_name, const Inp
                                              "'; export one first with ExportInput()."));
 }
 
-int DiagramBuilder::ExportOutput(const OutputPort& output, std::string name) {
+OutputPortIndex DiagramBuilder::ExportOutput(const OutputPort& output, std::string name) {
   ThrowIfBuilt("ExportOutput()");
   const int index = IndexOf(output.get_system(), "ExportOutput()", output);
   if (name.empty()) name = output.get_name();

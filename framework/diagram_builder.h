@@ -48,11 +48,11 @@ class DiagramBuilder {
   void Connect(const OutputPort& source, const InputPort& destination);
   /// Exports `input` as an input port of the diagram; returns the diagram port index.
   /// The name defaults to the input's name; it must be unique among exported inputs.
-  int ExportInput(const InputPort& input, std::string name = "");
+  InputPortIndex ExportInput(const InputPort& input, std::string name = "");
   /// Feeds one more subsystem input from an already exported diagram input.
   void ConnectInput(std::string_view diagram_input_name, const InputPort& input);
   /// Exports `output` as an output port of the diagram; returns the diagram port index.
-  int ExportOutput(const OutputPort& output, std::string name = "");
+  OutputPortIndex ExportOutput(const OutputPort& output, std::string name = "");
 
   /// True if `input` is connected or exported.
   bool IsConnectedOrExported(const InputPort& input) const;
@@ -67,7 +67,7 @@ class DiagramBuilder {
  private:
   void AddSystemImpl(std::unique_ptr<System> system);
   void ThrowIfBuilt(const char* function) const;
-  int IndexOf(const System& system, const char* function, const PortBase& port) const;
+  SubsystemIndex IndexOf(const System& system, const char* function, const PortBase& port) const;
   void CheckPortsCompatible(const char* function, const PortBase& a, const PortBase& b) const;
   void ThrowIfAlgebraicLoop() const;
 

@@ -51,13 +51,13 @@ void DiagramContext::DoSetFrom(const Context& other) {
   for (int i = 0; i < diagram_->num_input_ports(); ++i) InvalidateInput(i);
 }
 
-void DiagramContext::ResolveOutput(int port, internal::InputSlot* slot) const {
+void DiagramContext::ResolveOutput(OutputPortIndex port, internal::InputSlot* slot) const {
   const Diagram::PortLocator& source = diagram_->get_exported_output_source(port);
   subcontexts_[source.subsystem]->ResolveOutput(source.port, slot);
 }
 
-void DiagramContext::ResolveSubsystemInput(int subsystem, int port, bool honor_fixed,
-                                           internal::InputSlot* slot) const {
+void DiagramContext::ResolveSubsystemInput(SubsystemIndex subsystem, InputPortIndex port,
+                                           bool honor_fixed, internal::InputSlot* slot) const {
   const Diagram::InputSource& source = diagram_->get_input_source(subsystem, port);
   if (source.from_diagram_input) {
     ResolveInput(source.port, honor_fixed, slot);
@@ -66,37 +66,40 @@ void DiagramContext::ResolveSubsystemInput(int subsystem, int port, bool honor_f
   }
 }
 
-const Eigen::VectorXd& DiagramContext::EvalVectorOutput(int index) const {
+const Eigen::VectorXd& DiagramContext::EvalVectorOutput(OutputPortIndex index) const {
   CheckOutputKind(index, /*vector=*/true);
   const Diagram::PortLocator& source = diagram_->get_exported_output_source(index);
   return subcontexts_[source.subsystem]->EvalVectorOutput(source.port);
 }
 
-const AbstractValue& DiagramContext::EvalAbstractOutput(int index) const {
+const AbstractValue& DiagramContext::EvalAbstractOutput(OutputPortIndex index) const {
   CheckOutputKind(index, /*vector=*/false);
   const Diagram::PortLocator& source = diagram_->get_exported_output_source(index);
   return subcontexts_[source.subsystem]->EvalAbstractOutput(source.port);
 }
 
-const Eigen::VectorXd& DiagramContext::EvalSubsystemVectorInput(int subsystem, int port) const {
+const Eigen::VectorXd& DiagramContext::EvalSubsystemVectorInput(SubsystemIndex subsystem,
+                                                                InputPortIndex port) const {
   const Diagram::InputSource& source = diagram_->get_input_source(subsystem, port);
   if (source.from_diagram_input) return EvalVectorInput(source.port);
   return subcontexts_[source.subsystem]->EvalVectorOutput(source.port);
 }
 
-const AbstractValue& DiagramContext::EvalSubsystemAbstractInput(int subsystem, int port) const {
+const AbstractValue& DiagramContext::EvalSubsystemAbstractInput(SubsystemIndex subsystem,
+                                                                InputPortIndex port) const {
   const Diagram::InputSource& source = diagram_->get_input_source(subsystem, port);
   if (source.from_diagram_input) return EvalAbstractInput(source.port);
   return subcontexts_[source.subsystem]->EvalAbstractOutput(source.port);
 }
 
-bool DiagramContext::SubsystemInputHasValue(int subsystem, int port) const {
+bool DiagramContext::SubsystemInputHasValue(SubsystemIndex subsystem, InputPortIndex port) const {
   const Diagram::InputSource& source = diagram_->get_input_source(subsystem, port);
   if (source.from_diagram_input) return HasInputValue(source.port);
   return source.subsystem >= 0;
 }
 
-void DiagramContext::OnSubsystemOutputInvalidated(int subsystem, int port) const {
+void DiagramContext::OnSubsystemOutputInvalidated(SubsystemIndex subsystem,
+                                                  OutputPortIndex port) const {
   for (const Diagram::PortLocator& d : diagram_->get_output_destinations(subsystem, port))
     subcontexts_[d.subsystem]->InvalidateInput(d.port);
   if (parent_context() != nullptr)
@@ -104,7 +107,7 @@ void DiagramContext::OnSubsystemOutputInvalidated(int subsystem, int port) const
       parent_context()->OnSubsystemOutputInvalidated(index_in_parent(), e);
 }
 
-void DiagramContext::InvalidateInput(int index) const {
+void DiagramContext::InvalidateInput(InputPortIndex index) const {
   for (const Diagram::PortLocator& d : diagram_->get_exported_input_destinations(index))
     subcontexts_[d.subsystem]->InvalidateInput(d.port);
 }

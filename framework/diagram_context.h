@@ -23,25 +23,27 @@ class DiagramContext final : public Context {
 
   const Diagram& get_diagram() const { return *diagram_; }
   int num_subcontexts() const { return static_cast<int>(subcontexts_.size()); }
-  const Context& get_subcontext(int index) const { return *subcontexts_.at(index); }
-  Context& GetMutableSubcontext(int index) { return *subcontexts_.at(index); }
+  const Context& get_subcontext(SubsystemIndex index) const { return *subcontexts_.at(index); }
+  Context& GetMutableSubcontext(SubsystemIndex index) { return *subcontexts_.at(index); }
 
-  const Eigen::VectorXd& EvalVectorOutput(int index) const final;
-  const AbstractValue& EvalAbstractOutput(int index) const final;
+  const Eigen::VectorXd& EvalVectorOutput(OutputPortIndex index) const final;
+  const AbstractValue& EvalAbstractOutput(OutputPortIndex index) const final;
 
  private:
   friend class Context;      // a subcontext's inputs are resolved and evaluated through here
   friend class LeafContext;  // and its outputs' invalidations reported
-  const Eigen::VectorXd& EvalSubsystemVectorInput(int subsystem, int port) const;
-  const AbstractValue& EvalSubsystemAbstractInput(int subsystem, int port) const;
-  bool SubsystemInputHasValue(int subsystem, int port) const;
-  void OnSubsystemOutputInvalidated(int subsystem, int port) const;
-  void ResolveSubsystemInput(int subsystem, int port, bool honor_fixed,
+  const Eigen::VectorXd& EvalSubsystemVectorInput(SubsystemIndex subsystem,
+                                                  InputPortIndex port) const;
+  const AbstractValue& EvalSubsystemAbstractInput(SubsystemIndex subsystem,
+                                                  InputPortIndex port) const;
+  bool SubsystemInputHasValue(SubsystemIndex subsystem, InputPortIndex port) const;
+  void OnSubsystemOutputInvalidated(SubsystemIndex subsystem, OutputPortIndex port) const;
+  void ResolveSubsystemInput(SubsystemIndex subsystem, InputPortIndex port, bool honor_fixed,
                              internal::InputSlot* slot) const;
-  void InvalidateInput(int index) const final;
+  void InvalidateInput(InputPortIndex index) const final;
   void DoSetFrom(const Context& other) final;
   void SetContinuousStateThroughLeaves(const Eigen::Ref<const Eigen::VectorXd>& x) final;
-  void ResolveOutput(int port, internal::InputSlot* slot) const final;
+  void ResolveOutput(OutputPortIndex port, internal::InputSlot* slot) const final;
   void AttachToRoot(internal::ContextRoot* root, int xc_offset) final;
 
   const Diagram* diagram_;

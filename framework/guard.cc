@@ -18,7 +18,7 @@ const char* to_string(CrossingDirection direction) {
   return "unknown";
 }
 
-Guard::Guard(const LeafSystem* system, int index, std::string name,
+Guard::Guard(const LeafSystem* system, GuardIndex index, std::string name,
              CrossingDirection direction, Function function, Reset reset,
              GuardOptions options)
     : system_(system),

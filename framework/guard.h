@@ -109,10 +109,11 @@ class Guard {
   const std::string& get_name() const { return name_; }
   CrossingDirection get_direction() const { return direction_; }
   const LeafSystem& get_system() const { return *system_; }
-  int get_index() const { return index_; }
+  GuardIndex get_index() const { return index_; }
   bool has_reset() const { return static_cast<bool>(reset_); }
-  /// The input port whose value this guard is (LeafSystem::DeclareInputGuard()), or -1.
-  int get_value_input_port() const { return value_input_port_; }
+  /// The input port whose value this guard is (LeafSystem::DeclareInputGuard()), or an
+  /// invalid index.
+  InputPortIndex get_value_input_port() const { return value_input_port_; }
   const GuardOptions& get_options() const { return options_; }
 
   /// Evaluates g in `context` (a context of this guard's system); where the guard is
@@ -141,17 +142,17 @@ class Guard {
 
  private:
   friend class LeafSystem;
-  Guard(const LeafSystem* system, int index, std::string name, CrossingDirection direction,
+  Guard(const LeafSystem* system, GuardIndex index, std::string name, CrossingDirection direction,
         Function function, Reset reset, GuardOptions options);
 
   const LeafSystem* system_;
-  int index_;
+  GuardIndex index_;
   std::string name_;
   CrossingDirection direction_;
   Function function_;
   Reset reset_;
   GuardOptions options_;
-  int value_input_port_ = -1;
+  InputPortIndex value_input_port_;
 };
 
 }  // namespace poincare

@@ -8,7 +8,9 @@
 namespace poincare {
 
 namespace internal {
-void ComputeCacheSlot(const LeafContext& owner, int cache_index) { owner.ComputeEntry(cache_index); }
+void ComputeCacheSlot(const LeafContext& owner, CacheEntryIndex cache_index) {
+  owner.ComputeEntry(cache_index);
+}
 }  // namespace internal
 
 LeafContext::LeafContext(const LeafSystem* system)
@@ -74,31 +76,32 @@ void LeafContext::SetContinuousState(const Eigen::Ref<const Eigen::VectorXd>& x)
   }
 }
 
-void LeafContext::ThrowNoDiscreteGroup(int group) const {
+void LeafContext::ThrowNoDiscreteGroup(DiscreteStateIndex group) const {
   internal::ThrowLogicError(internal::StrCat(
       "LeafContext::get_discrete_state(): system '", leaf_system_->GetPathName(), "' has ",
       num_discrete_state_groups(), " discrete-state groups; group ", group, " does not exist."));
 }
 
-void LeafContext::ThrowNoAbstractState(int index) const {
+void LeafContext::ThrowNoAbstractState(AbstractStateIndex index) const {
   internal::ThrowLogicError(internal::StrCat(
       "LeafContext::get_abstract_state(): system '", leaf_system_->GetPathName(), "' has ",
       num_abstract_states(), " abstract states; index ", index, " does not exist."));
 }
 
-void LeafContext::ThrowNoParameter(int index) const {
+void LeafContext::ThrowNoParameter(NumericParameterIndex index) const {
   internal::ThrowLogicError(internal::StrCat(
       "LeafContext::get_numeric_parameter(): system '", leaf_system_->GetPathName(), "' has ",
       num_numeric_parameters(), " numeric parameters; index ", index, " does not exist."));
 }
 
-Eigen::VectorXd& LeafContext::GetMutableDiscreteState(int group) {
+Eigen::VectorXd& LeafContext::GetMutableDiscreteState(DiscreteStateIndex group) {
   get_discrete_state(group);
   InvalidateSource(Source::kDiscreteState);
   return xd_[group];
 }
 
-void LeafContext::SetDiscreteState(int group, const Eigen::Ref<const Eigen::VectorXd>& value) {
+void LeafContext::SetDiscreteState(DiscreteStateIndex group,
+                                   const Eigen::Ref<const Eigen::VectorXd>& value) {
   const Eigen::VectorXd& current = get_discrete_state(group);
   POINCARE_THROW_UNLESS(value.size() == current.size(), "LeafContext::SetDiscreteState(): ",
                         "discrete group ", group, " of system '", leaf_system_->GetPathName(),
@@ -108,19 +111,20 @@ void LeafContext::SetDiscreteState(int group, const Eigen::Ref<const Eigen::Vect
   InvalidateSource(Source::kDiscreteState);
 }
 
-AbstractValue& LeafContext::GetMutableAbstractStateValue(int index) {
+AbstractValue& LeafContext::GetMutableAbstractStateValue(AbstractStateIndex index) {
   get_abstract_state_value(index);
   InvalidateSource(Source::kAbstractState);
   return *xa_[index];
 }
 
-Eigen::VectorXd& LeafContext::GetMutableNumericParameter(int index) {
+Eigen::VectorXd& LeafContext::GetMutableNumericParameter(NumericParameterIndex index) {
   get_numeric_parameter(index);
   InvalidateSource(Source::kParameters);
   return params_[index];
 }
 
-void LeafContext::SetNumericParameter(int index, const Eigen::Ref<const Eigen::VectorXd>& value) {
+void LeafContext::SetNumericParameter(NumericParameterIndex index,
+                                      const Eigen::Ref<const Eigen::VectorXd>& value) {
   const Eigen::VectorXd& current = get_numeric_parameter(index);
   POINCARE_THROW_UNLESS(value.size() == current.size(), "LeafContext::SetNumericParameter(): ",
                         "parameter '", leaf_system_->get_numeric_parameter_name(index),
@@ -166,12 +170,12 @@ void LeafContext::InvalidateSource(Source source) const {
         parent_context()->OnSubsystemOutputInvalidated(index_in_parent(), j);
 }
 
-void LeafContext::InvalidateInput(int index) const {
+void LeafContext::InvalidateInput(InputPortIndex index) const {
   for (int c : dependents_->of_input[index])
     if (cache_[c].valid) InvalidateEntry(c);
 }
 
-void LeafContext::InvalidateEntry(int cache_index) const {
+void LeafContext::InvalidateEntry(CacheEntryIndex cache_index) const {
   internal::CacheSlot& value = cache_[cache_index];
   if (!value.valid) return;
   value.valid = false;
@@ -182,7 +186,7 @@ void LeafContext::InvalidateEntry(int cache_index) const {
     parent_context()->OnSubsystemOutputInvalidated(index_in_parent(), port);
 }
 
-void LeafContext::ComputeEntry(int cache_index) const {
+void LeafContext::ComputeEntry(CacheEntryIndex cache_index) const {
   const CacheEntryDeclaration& entry = leaf_system_->get_cache_entry(cache_index);
   internal::CacheSlot& value = cache_[cache_index];
   // Stamped before the calculation: a source changed during it leaves the entry stale.
@@ -210,7 +214,7 @@ void LeafContext::ComputeEntry(int cache_index) const {
   value.valid = true;
 }
 
-const Eigen::VectorXd& LeafContext::EvalCacheVector(int cache_index) const {
+const Eigen::VectorXd& LeafContext::EvalCacheVector(CacheEntryIndex cache_index) const {
   POINCARE_THROW_UNLESS(cache_index >= 0 && cache_index < static_cast<int>(cache_.size()) &&
                             cache_[cache_index].abstract == nullptr,
                         "LeafContext::EvalCacheVector(): system '", leaf_system_->GetPathName(),
@@ -218,7 +222,7 @@ const Eigen::VectorXd& LeafContext::EvalCacheVector(int cache_index) const {
   return EvalVectorEntry(cache_index);
 }
 
-const AbstractValue& LeafContext::EvalCacheAbstract(int cache_index) const {
+const AbstractValue& LeafContext::EvalCacheAbstract(CacheEntryIndex cache_index) const {
   POINCARE_THROW_UNLESS(cache_index >= 0 && cache_index < static_cast<int>(cache_.size()) &&
                             cache_[cache_index].abstract != nullptr,
                         "LeafContext::EvalCacheEntry(): system '", leaf_system_->GetPathName(),
@@ -226,14 +230,14 @@ const AbstractValue& LeafContext::EvalCacheAbstract(int cache_index) const {
   return EvalAbstractEntry(cache_index);
 }
 
-void LeafContext::ResolveOutput(int port, internal::InputSlot* slot) const {
+void LeafContext::ResolveOutput(OutputPortIndex port, internal::InputSlot* slot) const {
   const int c = leaf_system_->output_cache_index(port);
   slot->entry = &cache_[c];
   slot->owner = this;
   slot->cache_index = c;
 }
 
-void LeafContext::ResolveInput(int index) {
+void LeafContext::ResolveInput(InputPortIndex index) {
   root_data().plan.reset();  // it holds what the slots held
   input_slots_[index] = {};
   Context::ResolveInput(index, true, &input_slots_[index]);
@@ -246,7 +250,7 @@ void LeafContext::ResolveInputs() {
 // The epoch kinds entry `cache_index` depends on: its own time and continuous-state
 // prerequisites, those of the entries it lists, and those of whatever feeds the inputs it
 // reads (connections only: a fixed value has no epoch; fixing one walks the dependents).
-std::uint32_t LeafContext::ComputeMask(int cache_index) const {
+std::uint32_t LeafContext::ComputeMask(CacheEntryIndex cache_index) const {
   internal::CacheSlot& slot = cache_[cache_index];
   if (slot.mask_state == 2) return slot.mask;
   if (slot.mask_state == 1) return ~0u;  // a cycle (rejected by Build()): be conservative

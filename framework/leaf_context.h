@@ -40,56 +40,57 @@ class LeafContext final : public Context {
 
   // Discrete state.
   int num_discrete_state_groups() const { return static_cast<int>(xd_.size()); }
-  const Eigen::VectorXd& get_discrete_state(int group = 0) const {
+  const Eigen::VectorXd& get_discrete_state(DiscreteStateIndex group = 0) const {
     if (group < 0 || group >= num_discrete_state_groups()) ThrowNoDiscreteGroup(group);
     return xd_[group];
   }
-  Eigen::VectorXd& GetMutableDiscreteState(int group = 0);
-  void SetDiscreteState(int group, const Eigen::Ref<const Eigen::VectorXd>& value);
+  Eigen::VectorXd& GetMutableDiscreteState(DiscreteStateIndex group = 0);
+  void SetDiscreteState(DiscreteStateIndex group, const Eigen::Ref<const Eigen::VectorXd>& value);
   const std::vector<Eigen::VectorXd>& get_discrete_state_groups() const { return xd_; }
 
   // Abstract state.
   int num_abstract_states() const { return static_cast<int>(xa_.size()); }
-  const AbstractValue& get_abstract_state_value(int index) const {
+  const AbstractValue& get_abstract_state_value(AbstractStateIndex index) const {
     if (index < 0 || index >= num_abstract_states()) ThrowNoAbstractState(index);
     return *xa_[index];
   }
   template <typename T>
-  const T& get_abstract_state(int index) const {
+  const T& get_abstract_state(AbstractStateIndex index) const {
     return get_abstract_state_value(index).get_value<T>();
   }
   template <typename T>
-  T& GetMutableAbstractState(int index) {
+  T& GetMutableAbstractState(AbstractStateIndex index) {
     return GetMutableAbstractStateValue(index).get_mutable_value<T>();
   }
-  AbstractValue& GetMutableAbstractStateValue(int index);
+  AbstractValue& GetMutableAbstractStateValue(AbstractStateIndex index);
 
   // Numeric parameters.
   int num_numeric_parameters() const { return static_cast<int>(params_.size()); }
-  const Eigen::VectorXd& get_numeric_parameter(int index) const {
+  const Eigen::VectorXd& get_numeric_parameter(NumericParameterIndex index) const {
     if (index < 0 || index >= num_numeric_parameters()) ThrowNoParameter(index);
     return params_[index];
   }
-  Eigen::VectorXd& GetMutableNumericParameter(int index);
-  void SetNumericParameter(int index, const Eigen::Ref<const Eigen::VectorXd>& value);
+  Eigen::VectorXd& GetMutableNumericParameter(NumericParameterIndex index);
+  void SetNumericParameter(NumericParameterIndex index,
+                           const Eigen::Ref<const Eigen::VectorXd>& value);
 
-  const Eigen::VectorXd& EvalVectorOutput(int index) const final {
+  const Eigen::VectorXd& EvalVectorOutput(OutputPortIndex index) const final {
     CheckOutputKind(index, /*vector=*/true);
     return EvalVectorEntry(leaf_system_->output_cache_index(index));
   }
-  const AbstractValue& EvalAbstractOutput(int index) const final {
+  const AbstractValue& EvalAbstractOutput(OutputPortIndex index) const final {
     CheckOutputKind(index, /*vector=*/false);
     return EvalAbstractEntry(leaf_system_->output_cache_index(index));
   }
-  const Eigen::VectorXd& EvalCacheVector(int cache_index) const;
+  const Eigen::VectorXd& EvalCacheVector(CacheEntryIndex cache_index) const;
   /// Evaluates an abstract (typed) cache entry; see LeafSystem::EvalCacheEntry().
-  const AbstractValue& EvalCacheAbstract(int cache_index) const;
+  const AbstractValue& EvalCacheAbstract(CacheEntryIndex cache_index) const;
   /// Invalidates every cache entry (after a change the dependency tracking cannot see).
   void InvalidateAllCacheEntries() const;
 
   /// Number of times cache entry `cache_index` has been computed in this context; for
   /// tests of the caching and for profiling.
-  long long cache_entry_computation_count(int cache_index) const {
+  long long cache_entry_computation_count(CacheEntryIndex cache_index) const {
     return cache_[cache_index].computations;
   }
 
@@ -98,34 +99,34 @@ class LeafContext final : public Context {
   // Scratch entry `index` (see LeafSystem::DeclareScratchEntry()): a per-context workspace,
   // writable from a const context, never validated or copied.
   AbstractValue& GetMutableScratchValue(int index) const { return *scratch_[index]; }
-  friend void internal::ComputeCacheSlot(const LeafContext& owner, int cache_index);
-  const Eigen::VectorXd& EvalVectorEntry(int c) const {
+  friend void internal::ComputeCacheSlot(const LeafContext& owner, CacheEntryIndex cache_index);
+  const Eigen::VectorXd& EvalVectorEntry(CacheEntryIndex c) const {
     const internal::CacheSlot& slot = cache_[c];
     if (!slot.IsValid(root_data())) ComputeEntry(c);
     return slot.vector;
   }
-  const AbstractValue& EvalAbstractEntry(int c) const {
+  const AbstractValue& EvalAbstractEntry(CacheEntryIndex c) const {
     const internal::CacheSlot& slot = cache_[c];
     if (!slot.IsValid(root_data())) ComputeEntry(c);
     return *slot.abstract;
   }
-  void InvalidateInput(int index) const final;
+  void InvalidateInput(InputPortIndex index) const final;
   void DoSetFrom(const Context& other) final;
   void SetContinuousStateThroughLeaves(const Eigen::Ref<const Eigen::VectorXd>& x) final {
     SetContinuousState(x);
   }
-  void ResolveOutput(int port, internal::InputSlot* slot) const final;
+  void ResolveOutput(OutputPortIndex port, internal::InputSlot* slot) const final;
   void AttachToRoot(internal::ContextRoot* root, int xc_offset) final;
   void ResolveInputs();
-  void ResolveInput(int index);
-  std::uint32_t ComputeMask(int cache_index) const;
+  void ResolveInput(InputPortIndex index);
+  std::uint32_t ComputeMask(CacheEntryIndex cache_index) const;
   void ComputeMasks() const;
   void InvalidateSource(Source source) const;
-  void InvalidateEntry(int cache_index) const;
-  void ComputeEntry(int cache_index) const;
-  [[noreturn]] void ThrowNoDiscreteGroup(int group) const;
-  [[noreturn]] void ThrowNoAbstractState(int index) const;
-  [[noreturn]] void ThrowNoParameter(int index) const;
+  void InvalidateEntry(CacheEntryIndex cache_index) const;
+  void ComputeEntry(CacheEntryIndex cache_index) const;
+  [[noreturn]] void ThrowNoDiscreteGroup(DiscreteStateIndex group) const;
+  [[noreturn]] void ThrowNoAbstractState(AbstractStateIndex index) const;
+  [[noreturn]] void ThrowNoParameter(NumericParameterIndex index) const;
 
   friend class Context;
   friend class internal::DerivativePlan;
@@ -153,7 +154,7 @@ class KernelInputs {
       heap_.resize(n);
       values_ = heap_.data();
     }
-    for (int i = 0; i < n; ++i) {
+    for (InputPortIndex i = 0; i < n; ++i) {
       const bool reads = system.get_input_port(i).get_data_type() == PortDataType::kVector &&
                          (prerequisites == nullptr || prerequisites->depends_on_input(i));
       values_[i] = reads ? context.EvalVectorInput(i).data() : nullptr;

@@ -15,11 +15,11 @@ void LeafSystem::CheckNotFinalized(const char* function) const {
                         "' already made a context; declare everything in the constructor.");
 }
 
-const std::string& LeafSystem::get_numeric_parameter_name(int index) const {
+const std::string& LeafSystem::get_numeric_parameter_name(NumericParameterIndex index) const {
   return param_names_.at(index);
 }
 
-int LeafSystem::GetNumericParameterIndex(std::string_view name) const {
+NumericParameterIndex LeafSystem::GetNumericParameterIndex(std::string_view name) const {
   std::string names;
   for (int i = 0; i < num_numeric_parameters(); ++i) {
     if (param_names_[i] == name) return i;
@@ -57,12 +57,12 @@ InputPort& LeafSystem::DeclareVectorInputPort(std::string name, int size,
 
 // The Declare*() functions have checked that the system is not finalized and validated
 // their arguments before anything is added, so a failed declaration leaves nothing behind.
-int LeafSystem::AddCacheEntry(std::unique_ptr<CacheEntryDeclaration> entry) {
+CacheEntryIndex LeafSystem::AddCacheEntry(std::unique_ptr<CacheEntryDeclaration> entry) {
   cache_entries_.push_back(std::move(entry));
   return num_cache_entries() - 1;
 }
 
-int LeafSystem::GetCacheEntryIndex(std::string_view name) const {
+CacheEntryIndex LeafSystem::GetCacheEntryIndex(std::string_view name) const {
   std::string names;
   for (int c = 0; c < num_cache_entries(); ++c) {
     if (cache_entries_[c]->name == name) return c;
@@ -162,7 +162,7 @@ OutputPort& LeafSystem::DeclareAbstractOutputPortErased(
   return port;
 }
 
-int LeafSystem::DeclareVectorCacheEntry(std::string name, int size, VectorCalc calc,
+CacheEntryIndex LeafSystem::DeclareVectorCacheEntry(std::string name, int size, VectorCalc calc,
                                         Prerequisites prerequisites) {
   CheckNotFinalized("DeclareVectorCacheEntry()");
   POINCARE_THROW_UNLESS(static_cast<bool>(calc), "LeafSystem::DeclareVectorCacheEntry(): ",
@@ -179,7 +179,7 @@ int LeafSystem::DeclareVectorCacheEntry(std::string name, int size, VectorCalc c
   return AddCacheEntry(std::move(entry));
 }
 
-int LeafSystem::DeclareAbstractCacheEntryErased(
+CacheEntryIndex LeafSystem::DeclareAbstractCacheEntryErased(
     std::string name, std::unique_ptr<AbstractValue> model,
     std::function<void(const LeafContext&, AbstractValue*)> calc, Prerequisites prerequisites) {
   CheckNotFinalized("DeclareCacheEntry()");
@@ -195,7 +195,7 @@ int LeafSystem::DeclareAbstractCacheEntryErased(
 }
 
 const AbstractValue& LeafSystem::EvalCacheAbstract(const LeafContext& context,
-                                                   int cache_index) const {
+                                                   CacheEntryIndex cache_index) const {
   ValidateContext(context, "LeafSystem::EvalCacheEntry()");
   return context.EvalCacheAbstract(cache_index);
 }
@@ -228,13 +228,14 @@ void LeafSystem::DeclareContinuousState(const Eigen::VectorXd& default_value,
   xc_names_ = names.empty() ? std::vector<std::string>(default_value.size()) : std::move(names);
 }
 
-int LeafSystem::DeclareDiscreteState(const Eigen::VectorXd& default_value) {
+DiscreteStateIndex LeafSystem::DeclareDiscreteState(const Eigen::VectorXd& default_value) {
   CheckNotFinalized("DeclareDiscreteState()");
   default_xd_.push_back(default_value);
   return num_discrete_state_groups() - 1;
 }
 
-int LeafSystem::DeclareNumericParameter(std::string name, const Eigen::VectorXd& default_value) {
+NumericParameterIndex LeafSystem::DeclareNumericParameter(std::string name,
+                                                          const Eigen::VectorXd& default_value) {
   CheckNotFinalized("DeclareNumericParameter()");
   for (const auto& existing : param_names_)
     POINCARE_THROW_UNLESS(existing != name, "LeafSystem::DeclareNumericParameter(): system '",
@@ -266,7 +267,7 @@ const Guard& LeafSystem::DeclareGuard(std::string name, CrossingDirection direct
 }
 
 const Guard& LeafSystem::DeclareInputGuard(std::string name, CrossingDirection direction,
-                                           int input_port, Guard::Reset reset,
+                                           InputPortIndex input_port, Guard::Reset reset,
                                            GuardOptions options) {
   CheckNotFinalized("DeclareInputGuard()");
   POINCARE_THROW_UNLESS(input_port >= 0 && input_port < num_input_ports() &&
@@ -333,7 +334,8 @@ void LeafSystem::set_default_continuous_state(const Eigen::VectorXd& value) {
   default_xc_ = value;
 }
 
-void LeafSystem::set_default_discrete_state(int group, const Eigen::VectorXd& value) {
+void LeafSystem::set_default_discrete_state(DiscreteStateIndex group,
+                                            const Eigen::VectorXd& value) {
   POINCARE_THROW_UNLESS(group >= 0 && group < num_discrete_state_groups() &&
                             value.size() == default_xd_[group].size(),
                         "LeafSystem::set_default_discrete_state(): system '", GetPathName(),
@@ -341,7 +343,8 @@ void LeafSystem::set_default_discrete_state(int group, const Eigen::VectorXd& va
   default_xd_[group] = value;
 }
 
-void LeafSystem::set_default_numeric_parameter(int index, const Eigen::VectorXd& value) {
+void LeafSystem::set_default_numeric_parameter(NumericParameterIndex index,
+                                               const Eigen::VectorXd& value) {
   POINCARE_THROW_UNLESS(index >= 0 && index < num_numeric_parameters() &&
                             value.size() == default_params_[index].size(),
                         "LeafSystem::set_default_numeric_parameter(): system '", GetPathName(),
@@ -361,10 +364,10 @@ void LeafSystem::DoCalcTimeDerivatives(const LeafContext& context,
                         " continuous states but does not override DoCalcTimeDerivatives().");
 }
 
-void LeafSystem::SetDefaultState(LeafContext*) const {}
+void LeafSystem::AdjustDefaultContext(LeafContext*) const {}
 
 const Eigen::VectorXd& LeafSystem::EvalCacheVector(const LeafContext& context,
-                                                   int cache_index) const {
+                                                   CacheEntryIndex cache_index) const {
   return context.EvalCacheVector(cache_index);
 }
 
@@ -380,7 +383,7 @@ void LeafSystem::DispatchSetDefaultContext(Context* context) const {
     leaf->GetMutableAbstractStateValue(i).SetFrom(*default_xa_[i]);
   for (int i = 0; i < num_numeric_parameters(); ++i)
     leaf->SetNumericParameter(i, default_params_[i]);
-  SetDefaultState(leaf);
+  AdjustDefaultContext(leaf);
 }
 
 void LeafSystem::DispatchCalcTimeDerivatives(const Context& context,
@@ -434,7 +437,8 @@ void LeafSystem::ComputeDependents() const {
   finalized_ = true;
 }
 
-bool LeafSystem::HasDirectFeedthrough(int input_port, int output_port) const {
+bool LeafSystem::HasDirectFeedthrough(InputPortIndex input_port,
+                                      OutputPortIndex output_port) const {
   get_input_port(input_port);
   get_output_port(output_port);
   std::vector<char> seen(num_cache_entries(), 0);

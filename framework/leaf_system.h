@@ -9,6 +9,12 @@
 /// updates; per-step updates. It overrides DoCalcTimeDerivatives() if it has continuous
 /// state. After construction it is immutable; values live in a LeafContext.
 ///
+/// Defaults, in one meaning: a system's *default* values are the ones every new context
+/// starts from. The set_default_*() mutators (here, and a subclass's set_default_state(),
+/// set_default_mode(), ...) change them in the system, before any context is made;
+/// System::SetDefaultContext() writes them into a context; AdjustDefaultContext() is the
+/// hook that runs right after that write, for values a subclass computes from the others.
+///
 /// Units: SI (seconds for time and periods).
 
 #include <functional>
@@ -60,33 +66,40 @@ struct CacheEntryDeclaration {
   std::function<void(const LeafContext&, Eigen::VectorXd*)> calc_vector;
   std::function<void(const LeafContext&, AbstractValue*)> calc_abstract;
   VectorKernel kernel = nullptr;  ///< Computes the vector value instead of calc_vector.
-  int output_port_index = -1;     ///< The output port this entry serves, or -1.
+  OutputPortIndex output_port_index;  ///< The output port this entry serves, or invalid.
   /// For an output declared with DeclareStateOutputPort(): the first of the continuous
   /// state's elements it is (its size is `size`); -1 for any other entry.
   int state_start = -1;
 };
 
-namespace internal {
-// A typed index of a leaf system's cache (Kind 0) or scratch (Kind 1) entries.
-template <typename T, int Kind>
-class TypedIndex {
+/// A typed handle to a cache entry declared with LeafSystem::DeclareCacheEntry<T>(): its
+/// CacheEntryIndex and the type of its value. It converts to its CacheEntryIndex (for
+/// Prerequisites::AndCacheEntry()), not to another type's handle or to a ScratchIndex.
+template <typename T>
+class CacheIndex {
  public:
-  TypedIndex() = default;
-  explicit TypedIndex(int index) : index_(index) {}
+  CacheIndex() = default;
+  explicit CacheIndex(CacheEntryIndex index) : index_(index) {}
+  CacheEntryIndex get() const { return index_; }
+  operator CacheEntryIndex() const { return index_; }  // NOLINT(runtime/explicit)
+  bool is_valid() const { return index_.is_valid(); }
+
+ private:
+  CacheEntryIndex index_;
+};
+
+/// A typed handle to a scratch entry declared with LeafSystem::DeclareScratchEntry<T>().
+template <typename T>
+class ScratchIndex {
+ public:
+  ScratchIndex() = default;
+  explicit ScratchIndex(int index) : index_(index) {}
   int get() const { return index_; }
   bool is_valid() const { return index_ >= 0; }
 
  private:
   int index_ = -1;
 };
-}  // namespace internal
-
-/// A typed handle to a cache entry declared with LeafSystem::DeclareCacheEntry<T>().
-template <typename T>
-using CacheIndex = internal::TypedIndex<T, 0>;
-/// A typed handle to a scratch entry declared with LeafSystem::DeclareScratchEntry<T>().
-template <typename T>
-using ScratchIndex = internal::TypedIndex<T, 1>;
 
 class LeafSystem : public System {
  public:
@@ -97,14 +110,14 @@ class LeafSystem : public System {
   int num_discrete_state_groups() const { return static_cast<int>(default_xd_.size()); }
   int num_abstract_states() const { return static_cast<int>(default_xa_.size()); }
   int num_numeric_parameters() const { return static_cast<int>(default_params_.size()); }
-  const std::string& get_numeric_parameter_name(int index) const;
+  const std::string& get_numeric_parameter_name(NumericParameterIndex index) const;
   /// @throws std::exception if there is no parameter `name`; the message lists them.
-  int GetNumericParameterIndex(std::string_view name) const;
+  NumericParameterIndex GetNumericParameterIndex(std::string_view name) const;
   /// Names of the continuous-state elements (empty strings where none were given).
   const std::vector<std::string>& continuous_state_names() const { return xc_names_; }
 
   int num_guards() const { return static_cast<int>(guards_.size()); }
-  const Guard& get_guard(int index) const { return *guards_.at(index); }
+  const Guard& get_guard(GuardIndex index) const { return *guards_.at(index); }
   /// @throws std::exception if there is no guard `name`; the message lists them.
   const Guard& GetGuard(std::string_view name) const;
   bool HasGuard(std::string_view name) const;
@@ -116,7 +129,7 @@ class LeafSystem : public System {
     return per_step_updates_;
   }
 
-  bool HasDirectFeedthrough(int input_port, int output_port) const final;
+  bool HasDirectFeedthrough(InputPortIndex input_port, OutputPortIndex output_port) const final;
   void GetLeafSystems(std::vector<const LeafSystem*>* leaves) const final;
 
   /// The kernel that computes the time derivatives (DeclareDerivativeKernel()), or null if
@@ -127,7 +140,7 @@ class LeafSystem : public System {
   /// DeclareCacheEntry(); an output's entry is named "output <port name>"), for
   /// LeafContext::cache_entry_computation_count().
   /// @throws std::exception if there is none; the message lists the entries.
-  int GetCacheEntryIndex(std::string_view name) const;
+  CacheEntryIndex GetCacheEntryIndex(std::string_view name) const;
 
   /// The defaults that new contexts start from.
   const Eigen::VectorXd& default_continuous_state() const { return default_xc_; }
@@ -144,7 +157,9 @@ class LeafSystem : public System {
 
   /// The cache index of output `output_port`'s value, for a CacheIndex<T> of an abstract
   /// output that the system also reads as a cache entry.
-  int output_cache_index(int output_port) const { return output_cache_index_.at(output_port); }
+  CacheEntryIndex output_cache_index(OutputPortIndex output_port) const {
+    return output_cache_index_.at(output_port);
+  }
 
   InputPort& DeclareVectorInputPort(std::string name, int size,
                                     std::vector<std::string> element_names = {});
@@ -189,8 +204,8 @@ class LeafSystem : public System {
   }
   /// Declares an internal cached vector value; returns its cache index for
   /// EvalCacheVector() and Prerequisites::AndCacheEntry().
-  int DeclareVectorCacheEntry(std::string name, int size, VectorCalc calc,
-                              Prerequisites prerequisites = Prerequisites::All());
+  CacheEntryIndex DeclareVectorCacheEntry(std::string name, int size, VectorCalc calc,
+                                          Prerequisites prerequisites = Prerequisites::All());
 
   /// Declares a cached value of any type T, computed by `calc` from the context when it is
   /// evaluated and its prerequisites changed (as outputs are). `model_value` is its
@@ -227,16 +242,17 @@ class LeafSystem : public System {
                               std::vector<std::string> names = {});
   void DeclareContinuousState(int size) { DeclareContinuousState(Eigen::VectorXd::Zero(size)); }
   /// Declares a discrete-state group; returns its index.
-  int DeclareDiscreteState(const Eigen::VectorXd& default_value);
+  DiscreteStateIndex DeclareDiscreteState(const Eigen::VectorXd& default_value);
   /// Declares an abstract state (a mode, a time stamp, a log); returns its index.
   template <typename T>
-  int DeclareAbstractState(T default_value) {
+  AbstractStateIndex DeclareAbstractState(T default_value) {
     CheckNotFinalized("DeclareAbstractState()");
     default_xa_.push_back(AbstractValue::Make<T>(std::move(default_value)));
     return num_abstract_states() - 1;
   }
   /// Declares a numeric parameter with its default; returns its index.
-  int DeclareNumericParameter(std::string name, const Eigen::VectorXd& default_value);
+  NumericParameterIndex DeclareNumericParameter(std::string name,
+                                                const Eigen::VectorXd& default_value);
   /// Declares a guard; see guard.h for the semantics. Names must be unique in the system.
   const Guard& DeclareGuard(std::string name, CrossingDirection direction,
                             Guard::Function function, Guard::Reset reset = {},
@@ -247,8 +263,9 @@ class LeafSystem : public System {
   /// evaluates the source guard once and gives both its value (guard.h, "Shared values"),
   /// unless a value is fixed on the input: then the guard reads that value.
   /// @throws std::exception if the port is not a vector input of size 1.
-  const Guard& DeclareInputGuard(std::string name, CrossingDirection direction, int input_port,
-                                 Guard::Reset reset = {}, GuardOptions options = {});
+  const Guard& DeclareInputGuard(std::string name, CrossingDirection direction,
+                                 InputPortIndex input_port, Guard::Reset reset = {},
+                                 GuardOptions options = {});
   /// Declares an output of size 1 that carries `guard`'s value (Guard::Evaluate(): g where
   /// the guard is active, its pre-crossing constant elsewhere), so that systems downstream
   /// can declare guards on it (DeclareInputGuard()). `prerequisites`: what the guard's
@@ -270,8 +287,8 @@ class LeafSystem : public System {
 
   /// Changes a default value (before any context is made from it).
   void set_default_continuous_state(const Eigen::VectorXd& value);
-  void set_default_discrete_state(int group, const Eigen::VectorXd& value);
-  void set_default_numeric_parameter(int index, const Eigen::VectorXd& value);
+  void set_default_discrete_state(DiscreteStateIndex group, const Eigen::VectorXd& value);
+  void set_default_numeric_parameter(NumericParameterIndex index, const Eigen::VectorXd& value);
 
   /// Declares that `kernel` computes the time derivatives from the context and every vector
   /// input (which it receives evaluated). The default DoCalcTimeDerivatives() calls it, and
@@ -286,11 +303,15 @@ class LeafSystem : public System {
   ///        (see derivative_output.h); it cannot be resized.
   virtual void DoCalcTimeDerivatives(const LeafContext& context,
                                      DerivativeOutput* derivatives) const;
-  /// Hook to adjust a freshly defaulted context (e.g. a state computed from parameters).
-  virtual void SetDefaultState(LeafContext* context) const;
+  /// Called on `context` right after its values were set to the declared defaults
+  /// (CreateDefaultContext(), SetDefaultContext()), to adjust what a subclass computes from
+  /// them (a state that follows from parameters). The default does nothing. It does not
+  /// change the system's defaults (the set_default_*() mutators do).
+  virtual void AdjustDefaultContext(LeafContext* context) const;
 
   /// Evaluates an internal cache entry declared with DeclareVectorCacheEntry().
-  const Eigen::VectorXd& EvalCacheVector(const LeafContext& context, int cache_index) const;
+  const Eigen::VectorXd& EvalCacheVector(const LeafContext& context,
+                                         CacheEntryIndex cache_index) const;
   /// Evaluates a typed cache entry (recomputed only when its prerequisites changed).
   template <typename T>
   const T& EvalCacheEntry(const LeafContext& context, CacheIndex<T> index) const {
@@ -307,7 +328,9 @@ class LeafSystem : public System {
   friend class internal::DerivativePlan;  // likewise, and reads the cache declarations
   friend class LeafContext;  // makes its cache and scratch entries from the declarations
   int num_cache_entries() const { return static_cast<int>(cache_entries_.size()); }
-  const CacheEntryDeclaration& get_cache_entry(int index) const { return *cache_entries_[index]; }
+  const CacheEntryDeclaration& get_cache_entry(CacheEntryIndex index) const {
+    return *cache_entries_[index];
+  }
   // Which cache entries depend on each source, input and entry (for invalidation walks).
   struct Dependents {
     std::vector<int> of_source[kNumSources];  // by bit of Source
@@ -327,11 +350,12 @@ class LeafSystem : public System {
   OutputPort& DeclareAbstractOutputPortErased(
       std::string name, std::unique_ptr<AbstractValue> model,
       std::function<void(const LeafContext&, AbstractValue*)> calc, Prerequisites prereqs);
-  int AddCacheEntry(std::unique_ptr<CacheEntryDeclaration> entry);
-  int DeclareAbstractCacheEntryErased(std::string name, std::unique_ptr<AbstractValue> model,
-                                      std::function<void(const LeafContext&, AbstractValue*)> calc,
-                                      Prerequisites prerequisites);
-  const AbstractValue& EvalCacheAbstract(const LeafContext& context, int cache_index) const;
+  CacheEntryIndex AddCacheEntry(std::unique_ptr<CacheEntryDeclaration> entry);
+  CacheEntryIndex DeclareAbstractCacheEntryErased(
+      std::string name, std::unique_ptr<AbstractValue> model,
+      std::function<void(const LeafContext&, AbstractValue*)> calc, Prerequisites prerequisites);
+  const AbstractValue& EvalCacheAbstract(const LeafContext& context,
+                                         CacheEntryIndex cache_index) const;
   AbstractValue& GetMutableScratchValue(const LeafContext& context, int index) const;
   void ComputeDependents() const;
   void CheckNotFinalized(const char* function) const;
@@ -346,7 +370,7 @@ class LeafSystem : public System {
   std::vector<PeriodicDiscreteUpdate> periodic_updates_;
   std::vector<std::function<void(LeafContext*)>> per_step_updates_;
   std::vector<std::unique_ptr<CacheEntryDeclaration>> cache_entries_;
-  std::vector<int> output_cache_index_;
+  std::vector<CacheEntryIndex> output_cache_index_;
   std::vector<std::string> scratch_names_;
   std::vector<std::unique_ptr<AbstractValue>> scratch_models_;
   mutable std::once_flag dependents_once_;

@@ -15,6 +15,7 @@
 #include "poincare/framework/abstract_value.h"
 #include "poincare/framework/context.h"
 #include "poincare/framework/prerequisites.h"
+#include "poincare/framework/type_safe_index.h"
 
 namespace poincare {
 
@@ -34,6 +35,8 @@ class PortBase {
   virtual ~PortBase() = default;
 
   const System& get_system() const { return *system_; }
+  /// The port's index among its system's inputs or outputs (as the kind's index type from
+  /// InputPort::get_index() and OutputPort::get_index()).
   int get_index() const { return index_; }
   const std::string& get_name() const { return name_; }
   PortDataType get_data_type() const { return data_type_; }
@@ -70,11 +73,13 @@ class PortBase {
 /// from a value fixed in the Context (Context::FixInputPortValue()).
 class InputPort final : public PortBase {
  public:
-  InputPort(const System* system, int index, std::string name, PortDataType data_type,
-            int size, std::vector<std::string> element_names,
+  InputPort(const System* system, InputPortIndex index, std::string name,
+            PortDataType data_type, int size, std::vector<std::string> element_names,
             std::unique_ptr<AbstractValue> model_value)
       : PortBase(system, index, std::move(name), true, data_type, size,
                  std::move(element_names), std::move(model_value)) {}
+
+  InputPortIndex get_index() const { return PortBase::get_index(); }
 
   /// Evaluates a vector input in `context` (a context of this port's system). O(1): the
   /// context holds a pointer to the value that feeds it.
@@ -100,11 +105,13 @@ class InputPort final : public PortBase {
 /// An output port, computed on demand from its system's Context and cached there.
 class OutputPort final : public PortBase {
  public:
-  OutputPort(const System* system, int index, std::string name, PortDataType data_type,
-             int size, std::vector<std::string> element_names,
+  OutputPort(const System* system, OutputPortIndex index, std::string name,
+             PortDataType data_type, int size, std::vector<std::string> element_names,
              std::unique_ptr<AbstractValue> model_value)
       : PortBase(system, index, std::move(name), false, data_type, size,
                  std::move(element_names), std::move(model_value)) {}
+
+  OutputPortIndex get_index() const { return PortBase::get_index(); }
 
   /// Evaluates (cached) a vector output in `context`, a context of this port's system.
   const Eigen::VectorXd& Eval(const Context& context) const;

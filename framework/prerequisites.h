@@ -10,6 +10,8 @@
 #include <initializer_list>
 #include <vector>
 
+#include "poincare/framework/type_safe_index.h"
+
 namespace poincare {
 
 /// The sources of values in a LeafContext that a computation may read.
@@ -56,12 +58,12 @@ class Prerequisites {
     return p;
   }
   /// Adds one input port (by index).
-  Prerequisites& AndInput(int input_port_index) {
+  Prerequisites& AndInput(InputPortIndex input_port_index) {
     input_ports_.push_back(input_port_index);
     return *this;
   }
   /// Adds one cache entry of the same system (by index).
-  Prerequisites& AndCacheEntry(int cache_index) {
+  Prerequisites& AndCacheEntry(CacheEntryIndex cache_index) {
     cache_entries_.push_back(cache_index);
     return *this;
   }
@@ -74,19 +76,19 @@ class Prerequisites {
   bool depends_on(Source source) const {
     return (sources_ & static_cast<std::uint32_t>(source)) != 0;
   }
-  bool depends_on_input(int input_port_index) const {
+  bool depends_on_input(InputPortIndex input_port_index) const {
     if (depends_on(Source::kAllInputs)) return true;
-    for (int i : input_ports_)
+    for (InputPortIndex i : input_ports_)
       if (i == input_port_index) return true;
     return false;
   }
-  const std::vector<int>& input_ports() const { return input_ports_; }
-  const std::vector<int>& cache_entries() const { return cache_entries_; }
+  const std::vector<InputPortIndex>& input_ports() const { return input_ports_; }
+  const std::vector<CacheEntryIndex>& cache_entries() const { return cache_entries_; }
 
  private:
   std::uint32_t sources_ = 0;
-  std::vector<int> input_ports_;
-  std::vector<int> cache_entries_;
+  std::vector<InputPortIndex> input_ports_;
+  std::vector<CacheEntryIndex> cache_entries_;
 };
 
 }  // namespace poincare

@@ -18,6 +18,7 @@
 
 #include "poincare/framework/derivative_output.h"
 #include "poincare/framework/port.h"
+#include "poincare/framework/type_safe_index.h"
 
 namespace poincare {
 
@@ -44,17 +45,17 @@ class System {
   /// The diagram that owns this system, or null for a root.
   const Diagram* get_parent() const { return parent_; }
   /// The index of this system among its parent's subsystems, or -1 for a root.
-  int get_index_in_parent() const { return index_in_parent_; }
+  SubsystemIndex get_index_in_parent() const { return index_in_parent_; }
 
   int num_input_ports() const { return static_cast<int>(input_ports_.size()); }
   int num_output_ports() const { return static_cast<int>(output_ports_.size()); }
   /// @throws std::exception if `index` is out of range.
-  const InputPort& get_input_port(int index) const {
+  const InputPort& get_input_port(InputPortIndex index) const {
     if (index < 0 || index >= num_input_ports()) ThrowPortOutOfRange(index, true);
     return *input_ports_[index];
   }
   /// @throws std::exception if `index` is out of range.
-  const OutputPort& get_output_port(int index) const {
+  const OutputPort& get_output_port(OutputPortIndex index) const {
     if (index < 0 || index >= num_output_ports()) ThrowPortOutOfRange(index, false);
     return *output_ports_[index];
   }
@@ -85,7 +86,8 @@ class System {
 
   /// True if output `output_port` may depend directly (without passing through state) on
   /// input `input_port`. Decided from the declared prerequisites.
-  virtual bool HasDirectFeedthrough(int input_port, int output_port) const = 0;
+  virtual bool HasDirectFeedthrough(InputPortIndex input_port,
+                                    OutputPortIndex output_port) const = 0;
   /// True if any output depends directly on any input.
   bool HasAnyDirectFeedthrough() const;
 
@@ -126,7 +128,7 @@ class System {
 
   std::string name_;
   const Diagram* parent_ = nullptr;
-  int index_in_parent_ = -1;
+  SubsystemIndex index_in_parent_;
   bool is_owned_by_builder_ = false;
   std::vector<std::unique_ptr<InputPort>> input_ports_;
   std::vector<std::unique_ptr<OutputPort>> output_ports_;

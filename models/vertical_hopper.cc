@@ -218,7 +218,7 @@ void VerticalHopper::set_default_state(const InitialState& state) {
   default_state_ = state;
 }
 
-void VerticalHopper::SetDefaultState(LeafContext* context) const {
+void VerticalHopper::AdjustDefaultContext(LeafContext* context) const {
   WriteState(context, default_state_);
 }
 

@@ -142,7 +142,7 @@ class VerticalHopper final : public HybridSystem {
   Params GetParams(const Context& context) const;
 
  private:
-  void SetDefaultState(LeafContext* context) const final;
+  void AdjustDefaultContext(LeafContext* context) const final;
   void WriteState(LeafContext* context, const InitialState& state) const;
   Params ReadParams(const LeafContext& context) const;
   void ApplyBottomReset(LeafContext* context) const;

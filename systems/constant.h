@@ -30,7 +30,7 @@ class Constant final : public LeafSystem {
 
   const OutputPort& output_port() const { return get_output_port(0); }
   /// The index of the parameter `value`.
-  int value_parameter_index() const { return 0; }
+  NumericParameterIndex value_parameter_index() const { return 0; }
 };
 
 }  // namespace poincare

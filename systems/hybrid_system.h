@@ -80,7 +80,7 @@ class HybridSystem : public LeafSystem {
   /// The index of mode `name`. @throws std::exception if there is none; lists the modes.
   int GetModeIndex(std::string_view name) const;
   /// The discrete-state group that holds the mode (always 0).
-  int mode_state_group() const { return 0; }
+  DiscreteStateIndex mode_state_group() const { return 0; }
   const OutputPort& mode_output_port() const { return get_output_port(mode_output_port_); }
 
   /// The mode index in `context`, a context of this system or of a diagram containing it.
@@ -141,7 +141,7 @@ class HybridSystem : public LeafSystem {
 
   std::vector<Mode> modes_;
   std::deque<Transition> transitions_;  // stable addresses
-  int mode_output_port_ = -1;
+  OutputPortIndex mode_output_port_;
 };
 
 }  // namespace poincare

@@ -52,9 +52,9 @@ class Pid final : public LeafSystem {
   const InputPort& error_input_port() const { return get_input_port(0); }
   const InputPort& error_rate_input_port() const { return get_input_port(1); }
   const OutputPort& control_output_port() const { return get_output_port(0); }
-  int kp_parameter_index() const { return 0; }
-  int ki_parameter_index() const { return 1; }
-  int kd_parameter_index() const { return 2; }
+  NumericParameterIndex kp_parameter_index() const { return 0; }
+  NumericParameterIndex ki_parameter_index() const { return 1; }
+  NumericParameterIndex kd_parameter_index() const { return 2; }
 
  private:
   void DoCalcTimeDerivatives(const LeafContext& context,

@@ -37,8 +37,8 @@ class Saturation final : public LeafSystem {
 
   const InputPort& input_port() const { return get_input_port(0); }
   const OutputPort& output_port() const { return get_output_port(0); }
-  int lower_parameter_index() const { return 0; }
-  int upper_parameter_index() const { return 1; }
+  NumericParameterIndex lower_parameter_index() const { return 0; }
+  NumericParameterIndex upper_parameter_index() const { return 1; }
 };
 
 }  // namespace poincare

@@ -236,7 +236,7 @@ void SimbodyPlant::set_default_velocities(const Eigen::Ref<const Eigen::VectorXd
   set_default_continuous_state(x);
 }
 
-void SimbodyPlant::SetDefaultState(LeafContext*) const { context_made_.store(true); }
+void SimbodyPlant::AdjustDefaultContext(LeafContext*) const { context_made_.store(true); }
 
 const Eigen::VectorXd& SimbodyPlant::default_reflected_rotor_inertia() const {
   return default_numeric_parameters()[reflected_rotor_inertia_parameter_index()];

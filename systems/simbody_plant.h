@@ -196,7 +196,7 @@ class SimbodyPlant final : public LeafSystem {
   const Eigen::MatrixXd& actuation_matrix() const { return B_; }
   /// The default of the parameter `reflected_rotor_inertia` (dim nv).
   const Eigen::VectorXd& default_reflected_rotor_inertia() const;
-  int reflected_rotor_inertia_parameter_index() const { return 0; }
+  NumericParameterIndex reflected_rotor_inertia_parameter_index() const { return 0; }
   /// The total mass of the links [kg].
   double total_mass() const { return model_.total_mass(); }
 
@@ -276,7 +276,7 @@ class SimbodyPlant final : public LeafSystem {
  private:
   void DoCalcTimeDerivatives(const LeafContext& context,
                              DerivativeOutput* derivatives) const final;
-  void SetDefaultState(LeafContext* context) const final;
+  void AdjustDefaultContext(LeafContext* context) const final;
 
   struct Scratch;  // the Simbody workspace and the forward dynamics' buffers
   const LeafContext& GetMyContext(const Context& context, const char* function) const;
@@ -293,10 +293,10 @@ class SimbodyPlant final : public LeafSystem {
   std::vector<std::string> actuated_joints_;
   std::vector<int> actuated_v_index_;
   Eigen::MatrixXd B_;
-  int actuation_port_{-1};
-  int applied_port_{-1};
+  InputPortIndex actuation_port_;
+  InputPortIndex applied_port_;
   ScratchIndex<ContextWorkspace<Scratch>> scratch_;
-  int forward_dynamics_cache_{-1};
+  CacheEntryIndex forward_dynamics_cache_;
   std::vector<SimbodyPlantPoint> points_;
   std::vector<int> point_output_;  // index of each point's position output
   mutable std::atomic<bool> context_made_{false};

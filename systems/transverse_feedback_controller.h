@@ -205,7 +205,7 @@ class TransverseFeedbackController final : public LeafSystem {
   int n_ = 0;
   int m_ = 0;
   // Cache entry: (phase, tau, x_perp (2n - 1), v (n - 1), u (m)).
-  int control_cache_ = -1;
+  CacheEntryIndex control_cache_;
 };
 
 }  // namespace poincare

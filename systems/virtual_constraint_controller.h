@@ -236,9 +236,9 @@ class VirtualConstraintController final : public LeafSystem {
   std::vector<Eigen::MatrixXd> pid_maps_;  // (S B)^-1 per phase (kPid, kPidOnTimeReference)
   std::vector<ThetaReference> theta_references_;
   std::vector<std::function<void(double, Eigen::VectorXd*)>> feedforward_;
-  int phase_time_port_ = -1;
-  int terms_port_ = -1;
-  int integral_origin_group_ = -1;  // (phase seen, integral at its start)
+  InputPortIndex phase_time_port_;
+  InputPortIndex terms_port_;
+  DiscreteStateIndex integral_origin_group_;  // (phase seen, integral at its start)
 };
 
 }  // namespace poincare

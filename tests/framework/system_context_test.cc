@@ -88,5 +88,37 @@ TEST(SystemContextTest, EvalOutputOfAnIndexOutOfRangeNamesTheSystemAndItsOutputs
   }
 }
 
+// A leaf whose default state follows from its parameter: x = 2 k, written by
+// AdjustDefaultContext() after the declared defaults (x = 0, k = 1.5).
+class StateFromParameter final : public LeafSystem {
+ public:
+  StateFromParameter() {
+    DeclareContinuousState(1);
+    DeclareNumericParameter("k", Eigen::VectorXd::Constant(1, 1.5));
+  }
+
+ private:
+  void AdjustDefaultContext(LeafContext* context) const final {
+    context->SetContinuousState(2.0 * context->get_numeric_parameter(0));
+  }
+  void DoCalcTimeDerivatives(const LeafContext&, DerivativeOutput* xdot) const final {
+    xdot->setZero();
+  }
+};
+
+TEST(SystemContextTest, AdjustDefaultContextRunsAfterTheDefaultsAreWritten) {
+  const StateFromParameter system;
+  const std::unique_ptr<Context> context = system.CreateDefaultContext();
+  EXPECT_EQ(context->get_continuous_state_vector()[0], 3.0);  // 2 * 1.5
+  // SetDefaultContext() writes the defaults again (k back to 1.5), then adjusts.
+  auto& leaf = static_cast<LeafContext&>(*context);
+  leaf.SetNumericParameter(0, Eigen::VectorXd::Constant(1, 4.0));
+  leaf.SetContinuousState(Eigen::VectorXd::Constant(1, -1.0));
+  system.SetDefaultContext(context.get());
+  EXPECT_EQ(context->get_continuous_state_vector()[0], 3.0);
+  // The system's own defaults are not changed by the hook.
+  EXPECT_EQ(system.default_continuous_state()[0], 0.0);
+}
+
 }  // namespace
 }  // namespace poincare

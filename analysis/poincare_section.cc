@@ -18,26 +18,8 @@ std::vector<std::string> GuardSlotNames(const System& system) {
   std::vector<std::string> names;
   for (const LeafSystem* leaf : leaves)
     for (int g = 0; g < leaf->num_guards(); ++g)
-      names.push_back(leaf->GetPathName() + "/" + leaf->get_guard(g).get_name());
+      names.push_back(JoinSystemPath(leaf->GetPathName(), leaf->get_guard(g).get_name()));
   return names;
-}
-
-// Simulator::FindGuardSlot()'s rule: an exact match, or a unique match of a suffix that starts
-// after a '/'. Returns the slot, -1 for none, -2 for ambiguous.
-int MatchGuard(const std::vector<std::string>& names, const std::string& guard) {
-  int found = -1;
-  for (int k = 0; k < static_cast<int>(names.size()); ++k) {
-    const std::string& full = names[k];
-    if (full == guard) return k;
-    const bool suffix = full.size() > guard.size() &&
-                        full.compare(full.size() - guard.size(), guard.size(), guard) == 0 &&
-                        full[full.size() - guard.size() - 1] == '/';
-    if (suffix) {
-      if (found >= 0) return -2;
-      found = k;
-    }
-  }
-  return found;
 }
 
 }  // namespace
@@ -130,20 +112,18 @@ SectionChart::SectionChart(const System& system, PoincareSection section)
   switch (section_.kind()) {
     case PoincareSection::Kind::kGuard: {
       const std::vector<std::string> names = GuardSlotNames(system);
-      const int slot = MatchGuard(names, section_.name());
-      POINCARE_THROW_UNLESS(slot >= 0, fn, ": ",
-                            slot == -2 ? "more than one guard matches '" : "no guard matches '",
-                            section_.name(), "'", slot == -2 ? "; give its system path too" : "",
-                            ". The guards of '", system.GetPathName(), "' are ",
-                            JoinQuoted(names), ".");
+      const std::string root_path = system.GetPathName();
+      ResolveSystemName(names, {fn, root_path, "guard"}, section_.name());
       break;
     }
     case PoincareSection::Kind::kFunction:
       POINCARE_THROW_UNLESS(static_cast<bool>(section_.function()), fn,
                             ": the section function '", section_.name(), "' is empty.");
-      POINCARE_THROW_UNLESS(MatchGuard(GuardSlotNames(system), section_.name()) == -1, fn,
-                            ": the section function's name '", section_.name(),
-                            "' is also the name of a guard; give it another name.");
+      POINCARE_THROW_UNLESS(
+          !LookUpSystemName(GuardSlotNames(system), system.GetPathName(), section_.name())
+               .matches_any(),
+          fn, ": the section function's name '", section_.name(),
+          "' is also the name of a guard; give it another name.");
       break;
     case PoincareSection::Kind::kDiscreteUpdate: {
       std::vector<std::string> with_updates;
@@ -159,12 +139,12 @@ SectionChart::SectionChart(const System& system, PoincareSection section)
         POINCARE_THROW_UNLESS(with_updates.size() == 1, fn, ": a discrete-update section without "
                               "a leaf path needs exactly one leaf with periodic updates; '",
                               system.GetPathName(), "' has ", with_updates.size(), " (",
-                              JoinQuoted(with_updates), "). Name one.");
+                              QuoteNames(with_updates), "). Name one.");
         found = FindLeaf(system, with_updates[0]).leaf_index;
       }
       POINCARE_THROW_UNLESS(found >= 0, fn, ": no leaf with periodic discrete updates at '",
                             section_.name(), "'; the leaves with periodic updates are ",
-                            JoinQuoted(with_updates), ".");
+                            QuoteNames(with_updates), ".");
       update_leaf_index_ = found;
       break;
     }
@@ -181,7 +161,7 @@ SectionChart::SectionChart(const System& system, PoincareSection section)
   if (specs.empty()) {
     if (update_leaf_index_ >= 0) {
       const LeafSystem& leaf = *leaves[update_leaf_index_];
-      const std::string path = GetRelativePath(system, leaf);
+      const std::string path = GetRelativeName(leaf.GetPathName(), system.GetPathName());
       for (int g = 0; g < leaf.num_discrete_state_groups(); ++g)
         for (int e = 0; e < leaf.default_discrete_state()[g].size(); ++e) {
           SectionCoordinateSpec spec;
@@ -218,7 +198,7 @@ SectionChart::SectionChart(const System& system, PoincareSection section)
                               fn, ": continuous-state index ", spec.root_index,
                               " is out of range; '", system.GetPathName(), "' has ",
                               system.num_continuous_states(), " continuous states (",
-                              JoinQuoted(xc_names), ").");
+                              QuoteNames(xc_names), ").");
         c.root_index = spec.root_index;
         c.name = xc_names[spec.root_index];
       }
@@ -236,11 +216,11 @@ SectionChart::SectionChart(const System& system, PoincareSection section)
       c.group = spec.group;
       c.element = spec.element;
       c.discrete_kind = spec.discrete_kind;
-      c.name = internal::StrCat(leaf.path.empty() ? "" : leaf.path + "/", "d", spec.group, "[",
-                                spec.element, "]",
-                                spec.discrete_kind == DiscreteCoordinateKind::kTimeRelative
-                                    ? "-t"
-                                    : "");
+      c.name = JoinSystemPath(
+          leaf.path, internal::StrCat("d", spec.group, "[", spec.element, "]",
+                                      spec.discrete_kind == DiscreteCoordinateKind::kTimeRelative
+                                          ? "-t"
+                                          : ""));
     }
     coordinates_.push_back(std::move(c));
   }
@@ -279,7 +259,7 @@ void SectionChart::SetCoordinates(const Eigen::Ref<const Eigen::VectorXd>& point
   system_->ValidateContext(*context, "SectionChart::SetCoordinates()");
   POINCARE_THROW_UNLESS(point.size() == size(), "SectionChart::SetCoordinates(): the point has ",
                         point.size(), " elements but the section '", section_.name(), "' has ",
-                        size(), " coordinates (", JoinQuoted(GetCoordinateNames()), ").");
+                        size(), " coordinates (", QuoteNames(GetCoordinateNames()), ").");
   bool any_xc = false;
   for (const Coordinate& c : coordinates_)
     if (c.kind == SectionCoordinateSpec::Kind::kContinuousState) any_xc = true;

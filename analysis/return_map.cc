@@ -55,8 +55,7 @@ ReturnMapOptions CheckedOptions(ReturnMapOptions options) {
 }
 
 std::string RecordName(const EventRecord& record) {
-  return record.system_path.empty() ? record.guard_name
-                                    : record.system_path + "/" + record.guard_name;
+  return JoinSystemPath(record.system_path, record.guard_name);
 }
 }  // namespace
 
@@ -221,7 +220,8 @@ ReturnMapResult ReturnMap::Run(const Context& start, double fixed_duration_sec,
           system_->GetLeafSystems(&leaves);
           for (int k = 0; k < static_cast<int>(leaves.size()); ++k)
             for (int g = 0; g < leaves[k]->num_guards(); ++g)
-              if (leaves[k]->GetPathName() + "/" + leaves[k]->get_guard(g).get_name() == slot_name)
+              if (JoinSystemPath(leaves[k]->GetPathName(), leaves[k]->get_guard(g).get_name()) ==
+                  slot_name)
                 leaves[k]->get_guard(g).ApplyReset(
                     &simulator.get_mutable_context().GetMutableLeafContext(k));
         }
@@ -303,10 +303,6 @@ std::string DescribeEventSequenceDifference(const EventSequence& nominal,
 }
 
 namespace {
-
-std::string JoinPath(const std::string& path, const std::string& name) {
-  return path.empty() ? name : path + "/" + name;
-}
 
 // Compares state elements one by one and collects those that do not return.
 class StateComparer {
@@ -402,7 +398,7 @@ std::string DescribeStateCheck(const StateReturnCheck& out, double tolerance) {
   if (out.returned) {
     std::string message = internal::StrCat("all ", out.num_compared, " compared state elements return ",
                                    "(tolerance ", FormatNumber(tolerance), " x max(1, |value|))");
-    if (!out.not_compared.empty()) message += "; not compared: " + JoinQuoted(out.not_compared);
+    if (!out.not_compared.empty()) message += "; not compared: " + QuoteNames(out.not_compared);
     return message;
   }
   std::string list;
@@ -462,7 +458,7 @@ StateReturnCheck CheckStateReturn(const SectionChart& chart, const Context& star
       const Eigen::VectorXd& vb = b.get_discrete_state(g);
       comparer.At({StateElementLocation::Kind::kDiscrete, leaf.leaf_index, g, 0});
       if (hybrid != nullptr && g == hybrid->mode_state_group()) {
-        const std::string name = JoinPath(leaf.path, "mode");
+        const std::string name = JoinSystemPath(leaf.path, "mode");
         all_names.push_back(name);
         const int ma = static_cast<int>(va[0]), mb = static_cast<int>(vb[0]);
         auto mode_name = [hybrid](int mode) {
@@ -473,9 +469,9 @@ StateReturnCheck CheckStateReturn(const SectionChart& chart, const Context& star
                        va[0] == vb[0] ? "" : mode_name(ma) + " -> " + mode_name(mb));
         continue;
       }
-      all_names.push_back(JoinPath(leaf.path, internal::StrCat("d", g)));
+      all_names.push_back(JoinSystemPath(leaf.path, internal::StrCat("d", g)));
       for (int e = 0; e < va.size(); ++e) {
-        const std::string name = JoinPath(leaf.path, internal::StrCat("d", g, "[", e, "]"));
+        const std::string name = JoinSystemPath(leaf.path, internal::StrCat("d", g, "[", e, "]"));
         comparer.At({StateElementLocation::Kind::kDiscrete, leaf.leaf_index, g, e});
         const SectionChart::Coordinate* coordinate = nullptr;
         for (const SectionChart::Coordinate& c : chart.coordinates())
@@ -493,7 +489,7 @@ StateReturnCheck CheckStateReturn(const SectionChart& chart, const Context& star
       }
     }
     for (int k = 0; k < a.num_abstract_states(); ++k) {
-      const std::string name = JoinPath(leaf.path, internal::StrCat("a", k));
+      const std::string name = JoinSystemPath(leaf.path, internal::StrCat("a", k));
       all_names.push_back(name);
       comparer.At({StateElementLocation::Kind::kAbstract, leaf.leaf_index, -1, k});
       CompareAbstract(name, a.get_abstract_state_value(k), b.get_abstract_state_value(k),
@@ -506,7 +502,7 @@ StateReturnCheck CheckStateReturn(const SectionChart& chart, const Context& star
                                   all_names.end(),
                           "CheckStateReturn(): '", name, "' (given to IgnoreInStateCheck() of ",
                           chart.get_section().GetDescription(), ") is no state element of '",
-                          system.GetPathName(), "'; its elements are ", JoinQuoted(all_names),
+                          system.GetPathName(), "'; its elements are ", QuoteNames(all_names),
                           ".");
 
   StateReturnCheck out = std::move(comparer.check());

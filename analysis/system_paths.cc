@@ -1,6 +1,5 @@
 #include "poincare/analysis/system_paths.h"
 
-#include <cctype>
 #include <charconv>
 
 #include "poincare/framework/error.h"
@@ -22,53 +21,50 @@ std::string_view SplitIndexSuffix(std::string_view text, int* index) {
   return text.substr(0, open);
 }
 
-std::string Join(const std::string& path, const std::string& name) {
-  return path.empty() ? name : path + "/" + name;
+// One numeric parameter or continuous-state element of a leaf, under its full name.
+struct LeafItem {
+  int leaf = -1;  // in GetLeaves() order
+  int index = -1;
+};
+
+// Every numeric parameter of `leaves`, with its full name in `full_names`.
+std::vector<LeafItem> ListParameters(const std::vector<LeafLocator>& leaves,
+                                     std::vector<std::string>* full_names) {
+  std::vector<LeafItem> items;
+  for (const LeafLocator& leaf : leaves)
+    for (int p = 0; p < leaf.leaf->num_numeric_parameters(); ++p) {
+      items.push_back({leaf.leaf_index, p});
+      full_names->push_back(
+          JoinSystemPath(leaf.leaf->GetPathName(), leaf.leaf->get_numeric_parameter_name(p)));
+    }
+  return items;
 }
 
 }  // namespace
 
-std::string JoinQuoted(const std::vector<std::string>& names) {
-  if (names.empty()) return "(none)";
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "'" : ", '") + n + "'";
-  return out;
-}
-
-std::string GetRelativePath(const System& root, const System& leaf) {
-  if (&leaf == &root) return "";
-  const std::string full = leaf.GetPathName();
-  const std::string prefix = root.GetPathName() + "/";
-  if (full.compare(0, prefix.size(), prefix) == 0) return full.substr(prefix.size());
-  return full;
-}
-
 std::vector<LeafLocator> GetLeaves(const System& root) {
   std::vector<const LeafSystem*> leaves;
   root.GetLeafSystems(&leaves);
+  const std::string root_path = root.GetPathName();
   std::vector<LeafLocator> out;
   for (int k = 0; k < static_cast<int>(leaves.size()); ++k)
-    out.push_back({leaves[k], k, GetRelativePath(root, *leaves[k])});
+    out.push_back({leaves[k], k, GetRelativeName(leaves[k]->GetPathName(), root_path)});
   return out;
 }
 
 LeafLocator FindLeaf(const System& root, std::string_view path) {
   const std::vector<LeafLocator> leaves = GetLeaves(root);
-  for (const LeafLocator& leaf : leaves)
-    if (leaf.path == path || leaf.leaf->GetPathName() == path) return leaf;
-  if (leaves.size() == 1 && leaves[0].path.empty() && path == root.get_name()) return leaves[0];
-  std::vector<std::string> names;
-  for (const LeafLocator& leaf : leaves) names.push_back(leaf.path.empty() ? "" : leaf.path);
-  internal::ThrowLogicError(internal::StrCat("FindLeaf(): system '", root.GetPathName(),
-                                             "' has no leaf system at path '", path,
-                                             "'; its leaves are ", JoinQuoted(names), "."));
+  std::vector<std::string> full_names;
+  for (const LeafLocator& leaf : leaves) full_names.push_back(leaf.leaf->GetPathName());
+  const std::string root_path = root.GetPathName();
+  return leaves[ResolveSystemName(full_names, {"FindLeaf()", root_path, "leaf system"}, path)];
 }
 
 std::vector<std::string> GetNumericParameterNames(const System& root) {
   std::vector<std::string> names;
   for (const LeafLocator& leaf : GetLeaves(root))
     for (int p = 0; p < leaf.leaf->num_numeric_parameters(); ++p) {
-      const std::string base = Join(leaf.path, leaf.leaf->get_numeric_parameter_name(p));
+      const std::string base = JoinSystemPath(leaf.path, leaf.leaf->get_numeric_parameter_name(p));
       const int size = static_cast<int>(leaf.leaf->default_numeric_parameters()[p].size());
       if (size == 1) {
         names.push_back(base);
@@ -80,80 +76,69 @@ std::vector<std::string> GetNumericParameterNames(const System& root) {
 }
 
 ParameterLocator FindNumericParameter(const System& root, std::string_view name) {
+  const char* fn = "FindNumericParameter()";
   int element = -1;
   const std::string_view stem = SplitIndexSuffix(name, &element);
-  const size_t slash = stem.rfind('/');
-  const std::string_view leaf_path = slash == std::string_view::npos ? "" : stem.substr(0, slash);
-  const std::string_view parameter =
-      slash == std::string_view::npos ? stem : stem.substr(slash + 1);
-  auto fail = [&](const std::string& what) {
-    internal::ThrowLogicError(internal::StrCat(
-        "FindNumericParameter(): ", what, " The numeric parameters of '", root.GetPathName(),
-        "' are ", JoinQuoted(GetNumericParameterNames(root)), "."));
-  };
-  for (const LeafLocator& leaf : GetLeaves(root)) {
-    if (leaf.path != leaf_path && leaf.leaf->GetPathName() != leaf_path) continue;
-    for (int p = 0; p < leaf.leaf->num_numeric_parameters(); ++p) {
-      if (leaf.leaf->get_numeric_parameter_name(p) != parameter) continue;
-      const int size = static_cast<int>(leaf.leaf->default_numeric_parameters()[p].size());
-      if (element < 0 && size != 1)
-        fail(internal::StrCat("parameter '", name, "' has ", size,
-                              " elements; name one as '", name, "[k]'."));
-      const int e = element < 0 ? 0 : element;
-      if (e >= size)
-        fail(internal::StrCat("parameter '", stem, "' has ", size, " elements, so element ", e,
-                              " does not exist."));
-      ParameterLocator out;
-      out.leaf = leaf;
-      out.parameter_index = p;
-      out.element = e;
-      out.name = size == 1 ? Join(leaf.path, std::string(parameter))
-                           : internal::StrCat(Join(leaf.path, std::string(parameter)), "[", e, "]");
-      return out;
-    }
-  }
-  fail(internal::StrCat("there is no numeric parameter '", name, "'."));
-  return {};  // not reached
+  const std::vector<LeafLocator> leaves = GetLeaves(root);
+  std::vector<std::string> full_names;
+  const std::vector<LeafItem> items = ListParameters(leaves, &full_names);
+  const std::string root_path = root.GetPathName();
+  const LeafItem& item =
+      items[ResolveSystemName(full_names, {fn, root_path, "numeric parameter"}, stem)];
+  const LeafLocator& leaf = leaves[item.leaf];
+  const std::string& parameter = leaf.leaf->get_numeric_parameter_name(item.index);
+  const int size = static_cast<int>(leaf.leaf->default_numeric_parameters()[item.index].size());
+  POINCARE_THROW_UNLESS(element >= 0 || size == 1, fn, ": parameter '", name, "' has ", size,
+                        " elements; name one as '", name, "[k]'.");
+  const int e = element < 0 ? 0 : element;
+  POINCARE_THROW_UNLESS(e < size, fn, ": parameter '", stem, "' has ", size,
+                        " elements, so element ", e, " does not exist.");
+  ParameterLocator out;
+  out.leaf = leaf;
+  out.parameter_index = item.index;
+  out.element = e;
+  out.name = size == 1 ? JoinSystemPath(leaf.path, parameter)
+                       : internal::StrCat(JoinSystemPath(leaf.path, parameter), "[", e, "]");
+  return out;
 }
 
 std::vector<std::string> GetContinuousStateNames(const System& root) {
   std::vector<std::string> names;
   for (const LeafLocator& leaf : GetLeaves(root))
-    for (int i = 0; i < leaf.leaf->num_continuous_states(); ++i) {
-      const std::string& n = leaf.leaf->continuous_state_names().empty()
-                                 ? std::string()
-                                 : leaf.leaf->continuous_state_names()[i];
-      names.push_back(Join(leaf.path, n.empty() ? internal::StrCat("x", i) : n));
-    }
+    for (int i = 0; i < leaf.leaf->num_continuous_states(); ++i)
+      names.push_back(JoinSystemPath(leaf.path, ContinuousStateElementName(*leaf.leaf, i)));
   return names;
 }
 
 ContinuousStateLocator FindContinuousState(const System& root, std::string_view name) {
-  const size_t slash = name.rfind('/');
-  const std::string_view leaf_path = slash == std::string_view::npos ? "" : name.substr(0, slash);
-  const std::string_view element = slash == std::string_view::npos ? name : name.substr(slash + 1);
-  int offset = 0;
-  for (const LeafLocator& leaf : GetLeaves(root)) {
-    const int n = leaf.leaf->num_continuous_states();
-    if (leaf.path == leaf_path || leaf.leaf->GetPathName() == leaf_path) {
-      for (int i = 0; i < n; ++i) {
-        const std::vector<std::string>& names = leaf.leaf->continuous_state_names();
-        const std::string own = names.empty() ? std::string() : names[i];
-        if ((!own.empty() && own == element) || internal::StrCat("x", i) == element) {
-          ContinuousStateLocator out;
-          out.leaf = leaf;
-          out.element = i;
-          out.root_index = offset + i;
-          out.name = Join(leaf.path, own.empty() ? internal::StrCat("x", i) : own);
-          return out;
-        }
-      }
+  const std::vector<LeafLocator> leaves = GetLeaves(root);
+  // Each element by its name, and (if it has a declared name) by its index, "x<i>".
+  std::vector<std::string> full_names, by_index;
+  std::vector<LeafItem> items;  // in root order, so an item's index is its root index
+  for (const LeafLocator& leaf : leaves)
+    for (int i = 0; i < leaf.leaf->num_continuous_states(); ++i) {
+      items.push_back({leaf.leaf_index, i});
+      full_names.push_back(
+          JoinSystemPath(leaf.leaf->GetPathName(), ContinuousStateElementName(*leaf.leaf, i)));
+      by_index.push_back(JoinSystemPath(leaf.leaf->GetPathName(), internal::StrCat("x", i)));
     }
-    offset += n;
+  const std::string root_path = root.GetPathName();
+  NameLookup lookup = LookUpSystemName(full_names, root_path, name);
+  if (!lookup.found() && !lookup.ambiguous()) {
+    const NameLookup by_number = LookUpSystemName(by_index, root_path, name);
+    if (by_number.found()) lookup = by_number;
   }
-  internal::ThrowLogicError(internal::StrCat(
-      "FindContinuousState(): '", root.GetPathName(), "' has no continuous-state element '", name,
-      "'; its continuous states are ", JoinQuoted(GetContinuousStateNames(root)), "."));
+  if (!lookup.found())
+    internal::ThrowLogicError(DescribeFailedLookup(
+        lookup, full_names, {"FindContinuousState()", root_path, "continuous-state element"},
+        name));
+  const LeafItem& item = items[lookup.index];
+  ContinuousStateLocator out;
+  out.leaf = leaves[item.leaf];
+  out.element = item.index;
+  out.root_index = lookup.index;
+  out.name = JoinSystemPath(out.leaf.path, ContinuousStateElementName(*out.leaf.leaf, item.index));
+  return out;
 }
 
 }  // namespace poincare

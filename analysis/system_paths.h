@@ -5,13 +5,15 @@
 /// discrete-state group. Analysis tools (sections, sweeps, the command-line tool) take names
 /// so that a user can point at any part of a diagram without holding C++ handles to it.
 ///
-/// Paths are relative to the root system: "hopper1" names the leaf hopper1 of the root
-/// diagram, "sub/hopper1" a leaf of a nested diagram. The full path name
-/// (System::GetPathName(), which starts with the root's own name) is accepted too. For a
-/// root that is itself a leaf, the empty path and its own name both name it.
+/// Names are resolved by the one rule of framework/system_names.h: the full name
+/// ("coupled_hoppers/hopper1/omega", starting with the root's own name), the name relative to
+/// the root ("hopper1/omega"; "sub/hopper1/omega" in a nested diagram), or a unique suffix after
+/// a '/' ("omega" if one leaf has it). For a root that is itself a leaf, the empty path and its
+/// own name both name it. The names these functions return are relative to the root.
 ///
 /// Every function here costs O(number of leaves + their names) and throws std::exception
-/// with a message that lists the valid names when a name does not resolve.
+/// with the message of system_names.h when a name does not resolve (it lists the valid names,
+/// or the candidates of an ambiguous one).
 /// Units: none (names only).
 
 #include <string>
@@ -20,6 +22,7 @@
 
 #include "poincare/framework/leaf_system.h"
 #include "poincare/framework/system.h"
+#include "poincare/framework/system_names.h"
 
 namespace poincare {
 
@@ -47,36 +50,31 @@ struct ContinuousStateLocator {
   std::string name;     ///< "hopper1/x" (the element's name, or "hopper1/x3" by index).
 };
 
-/// The path of `leaf` relative to `root` ("hopper1", "sub/hopper1"; "" if leaf == root).
-std::string GetRelativePath(const System& root, const System& leaf);
-
 /// All leaves of `root`, with their relative paths.
 std::vector<LeafLocator> GetLeaves(const System& root);
 
-/// Finds the leaf at `path` (relative or full path name).
-/// @throws std::exception if no leaf has that path; the message lists the leaves.
+/// Finds the leaf `path` names.
+/// @throws std::exception if no leaf or several match; the message lists them.
 LeafLocator FindLeaf(const System& root, std::string_view path);
 
 /// Finds a numeric parameter by "leaf_path/parameter" or "leaf_path/parameter[k]" (element k
-/// of a vector parameter; without "[k]" the parameter must have size 1). For a leaf root,
-/// "parameter" alone works.
-/// @throws std::exception if the leaf, the parameter or the element does not exist; the
-///         message lists the valid parameters ("hopper1/omega, hopper1/beta, ...").
+/// of a vector parameter; without "[k]" the parameter must have size 1), the part before "[k]"
+/// resolved as the file comment says.
+/// @throws std::exception if the parameter does not resolve (the message lists the
+///         parameters) or the element does not exist.
 ParameterLocator FindNumericParameter(const System& root, std::string_view name);
 
 /// Names of every numeric parameter element of `root`, as FindNumericParameter() accepts
 /// them.
 std::vector<std::string> GetNumericParameterNames(const System& root);
 
-/// Finds a continuous-state element by "leaf_path/element_name" or "leaf_path/x<k>" (element k
-/// by index, for states declared without names).
-/// @throws std::exception if it does not exist; the message lists the valid names.
+/// Finds a continuous-state element by "leaf_path/element_name", resolved as the file comment
+/// says; "leaf_path/x<k>" names element k by index (the name of an element declared without
+/// one, and accepted for a named one too).
+/// @throws std::exception if it does not resolve; the message lists the valid names.
 ContinuousStateLocator FindContinuousState(const System& root, std::string_view name);
 
 /// Names of every continuous-state element of `root`, in root order.
 std::vector<std::string> GetContinuousStateNames(const System& root);
-
-/// Joins names as "'a', 'b', 'c'" (or "(none)") for messages.
-std::string JoinQuoted(const std::vector<std::string>& names);
 
 }  // namespace poincare

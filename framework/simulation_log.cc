@@ -2,13 +2,14 @@
 
 #include "poincare/framework/error.h"
 #include "poincare/framework/output_file.h"
+#include "poincare/framework/system_names.h"
 
 namespace poincare {
 
 std::vector<EventRecord> EventLog::Filter(const std::string& guard) const {
   std::vector<EventRecord> result;
   for (const auto& r : records_)
-    if (r.guard_name == guard || r.system_path + "/" + r.guard_name == guard) result.push_back(r);
+    if (MatchesSystemName(JoinSystemPath(r.system_path, r.guard_name), guard)) result.push_back(r);
   return result;
 }
 

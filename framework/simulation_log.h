@@ -36,7 +36,8 @@ class EventLog {
   /// applied on resume). The log must not be empty.
   EventRecord& mutable_last() { return records_.back(); }
   void Clear() { records_.clear(); }
-  /// Events of one guard (by its own name, or "system_path/guard").
+  /// Events of the guards `guard` names (its full name "system_path/guard", or a suffix of it
+  /// after a '/', such as the guard's own name: MatchesSystemName(), system_names.h).
   std::vector<EventRecord> Filter(const std::string& guard) const;
   /// Writes "time_sec,system,guard,before_0..,after_0.." with a header line, through an
   /// OutputFile (a failed write leaves no partial file under `path`).

@@ -9,6 +9,7 @@
 #include "poincare/framework/evaluation_plan.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/leaf_system.h"
+#include "poincare/framework/system_names.h"
 
 namespace poincare {
 
@@ -107,7 +108,7 @@ void Simulator::BuildSlots() {
       GuardSlot slot;
       slot.guard = &guard;
       slot.leaf = k;
-      slot.name = leaves[k]->GetPathName() + "/" + guard.get_name();
+      slot.name = JoinSystemPath(leaves[k]->GetPathName(), guard.get_name());
       slot.direction = guard.get_direction();
       slot.max_sampling_interval = guard.get_options().max_sampling_interval_sec;
       min_sampling_interval_ = std::min(min_sampling_interval_, slot.max_sampling_interval);
@@ -219,20 +220,7 @@ int Simulator::AddWitness(std::string name, CrossingDirection direction,
 }
 
 int Simulator::FindGuardSlot(std::string_view guard) const {
-  int found = -1;
-  for (int k = 0; k < static_cast<int>(slots_.size()); ++k) {
-    const std::string& full = slots_[k].name;
-    const bool exact = full == guard;
-    const bool suffix = full.size() > guard.size() &&
-                        full.compare(full.size() - guard.size(), guard.size(), guard) == 0 &&
-                        full[full.size() - guard.size() - 1] == '/';
-    if (exact) return k;
-    if (suffix) {
-      if (found >= 0) return -2;  // ambiguous
-      found = k;
-    }
-  }
-  return found;
+  return LookUpSystemName(GetGuardNames(), system_->GetPathName(), guard).index;
 }
 
 std::vector<std::string> Simulator::GetGuardNames() const {
@@ -242,15 +230,9 @@ std::vector<std::string> Simulator::GetGuardNames() const {
 }
 
 void Simulator::StopAtGuard(std::string_view guard, int count, bool apply_reset) {
-  const int slot = FindGuardSlot(guard);
-  if (slot < 0) {
-    std::string names;
-    for (const auto& n : GetGuardNames()) names += (names.empty() ? "'" : ", '") + n + "'";
-    internal::ThrowLogicError(internal::StrCat(
-        "Simulator::StopAtGuard(): ", slot == -2 ? "more than one guard matches '" : "no guard matches '",
-        guard, "'", slot == -2 ? "; give its system path too" : "", ". The guards are ",
-        names.empty() ? std::string("(none)") : names, "."));
-  }
+  const std::string root_path = system_->GetPathName();
+  const int slot =
+      ResolveSystemName(GetGuardNames(), {"Simulator::StopAtGuard()", root_path, "guard"}, guard);
   POINCARE_THROW_UNLESS(count >= 1, "Simulator::StopAtGuard(): count must be >= 1; it is ",
                         count, ".");
   stop_slot_ = slot;
@@ -269,9 +251,7 @@ void Simulator::EnableStateLogging() {
   std::vector<std::string> names;
   for (const LeafSystem* leaf : leaves)
     for (int i = 0; i < leaf->num_continuous_states(); ++i) {
-      const std::string& n = leaf->continuous_state_names()[i];
-      names.push_back(n.empty() ? internal::StrCat(leaf->GetPathName(), "/x", i)
-                                : internal::StrCat(leaf->GetPathName(), "/", n));
+      names.push_back(JoinSystemPath(leaf->GetPathName(), ContinuousStateElementName(*leaf, i)));
     }
   state_log_ = SignalLog(std::move(names));
   log_state_ = true;
@@ -290,13 +270,13 @@ int Simulator::AddLoggedPort(const OutputPort& port) {
     context = &diagram->GetSubsystemContext(owner, *context_);
   }
   std::vector<std::string> names;
-  const std::string prefix = owner.GetPathName() + "/" + port.get_name();
+  const std::string prefix = JoinSystemPath(owner.GetPathName(), port.get_name());
   POINCARE_THROW_UNLESS(port.get_data_type() == PortDataType::kVector,
                         "Simulator::AddLoggedPort(): ", port.GetDescription(),
                         " is abstract; only vector ports can be logged.");
   for (int i = 0; i < port.size(); ++i)
     names.push_back(port.element_names().empty() ? prefix + "[" + std::to_string(i) + "]"
-                                                 : prefix + "/" + port.element_names()[i]);
+                                                 : JoinSystemPath(prefix, port.element_names()[i]));
   port_logs_.push_back({&port, context, SignalLog(std::move(names))});
   return static_cast<int>(port_logs_.size()) - 1;
 }

@@ -133,12 +133,13 @@ class Simulator {
   SimulatorStatus AdvanceTo(double t_final_sec);
   const SimulatorStatus& get_last_status() const { return last_status_; }
 
-  /// Stops the run when the guard `guard` (its own name if unique, or "system_path/guard")
-  /// has fired `count` more times. With apply_reset = false the context is left at the
-  /// crossing, before the reset; the next AdvanceTo() applies the withheld reset first and
-  /// goes on as if it had not stopped, unless the context was changed through
-  /// get_mutable_context() in between (then the caller has taken over the state).
-  /// @throws std::exception if no guard or witness matches; the message lists them.
+  /// Stops the run when the guard `guard` (its full name "system_path/guard", its name relative
+  /// to the simulated system, or a unique suffix after a '/': system_names.h) has fired `count`
+  /// more times. With apply_reset = false the context is left at the crossing, before the reset;
+  /// the next AdvanceTo() applies the withheld reset first and goes on as if it had not stopped,
+  /// unless get_mutable_context() changed the context in between (the caller took over).
+  /// @throws std::exception if no guard or witness matches (the message lists them) or the
+  ///         name is ambiguous (it lists the candidates).
   void StopAtGuard(std::string_view guard, int count = 1, bool apply_reset = true);
   /// Stops the run, after any accepted step or event, when `predicate(context)` is true.
   void set_stop_predicate(std::function<bool(const Context&)> predicate) {
@@ -167,7 +168,9 @@ class Simulator {
   /// Clears the logs, the event log and the warnings.
   void ClearLogs();
 
-  /// Index of a guard or witness slot by name; -1 if none matches.
+  /// Index of a guard or witness slot by name (system_names.h: its full name, its name
+  /// relative to the simulated system, or a unique suffix after a '/'); -1 if none matches or
+  /// the name is ambiguous.
   int FindGuardSlot(std::string_view guard) const;
   /// Names of all guard slots ("system_path/guard", then witness names).
   std::vector<std::string> GetGuardNames() const;

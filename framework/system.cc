@@ -3,6 +3,7 @@
 #include "poincare/framework/context.h"
 #include "poincare/framework/diagram.h"
 #include "poincare/framework/diagram_context.h"
+#include "poincare/framework/system_names.h"
 
 namespace poincare {
 
@@ -31,7 +32,7 @@ void System::set_name(std::string name) {
 
 std::string System::GetPathName() const {
   const std::string own = name_.empty() ? std::string("(unnamed)") : name_;
-  return parent_ ? parent_->GetPathName() + "/" + own : own;
+  return parent_ ? JoinSystemPath(parent_->GetPathName(), own) : own;
 }
 
 void System::ThrowPortOutOfRange(int index, bool is_input) const {

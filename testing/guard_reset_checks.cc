@@ -9,6 +9,7 @@
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/leaf_system.h"
+#include "poincare/framework/system_names.h"
 #include "poincare/testing/internal/named_items.h"
 #include "poincare/testing/internal/report_format.h"
 
@@ -17,7 +18,6 @@ namespace poincare::testing {
 using ::testing::AssertionFailure;
 using ::testing::AssertionResult;
 using ::testing::AssertionSuccess;
-using internal::FormatNames;
 using internal::FormatVector;
 using internal::N;
 using poincare::internal::StrCat;
@@ -223,9 +223,9 @@ AssertionResult CheckAllGuardResets(const System& system, const Context& context
   }
   AssertionResult success = AssertionSuccess();
   success << function << ": system '" << system.GetPathName() << "': the resets of "
-          << FormatNames(passed) << " are consistent.";
+          << QuoteNames(passed) << " are consistent.";
   if (!not_crossed.empty())
-    success << "\nInformation: " << FormatNames(not_crossed) << " did not cross within "
+    success << "\nInformation: " << QuoteNames(not_crossed) << " did not cross within "
             << N(options.max_time_sec) << " s and were not checked.";
   return success;
 }

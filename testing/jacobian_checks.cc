@@ -11,6 +11,7 @@
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/leaf_system.h"
+#include "poincare/framework/system_names.h"
 #include "poincare/testing/internal/central_differences.h"
 #include "poincare/testing/internal/named_items.h"
 #include "poincare/testing/internal/random_sampler.h"
@@ -30,7 +31,7 @@ namespace {
 std::string DescribeInputElement(const InputPort& port, int j) {
   const std::string element = port.element_names().empty()
                                   ? StrCat(port.get_name(), "[", j, "]")
-                                  : StrCat(port.get_name(), "/", port.element_names()[j]);
+                                  : JoinSystemPath(port.get_name(), port.element_names()[j]);
   return StrCat("u[", j, "] ('", element, "')");
 }
 

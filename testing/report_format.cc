@@ -8,13 +8,6 @@ namespace poincare::testing::internal {
 
 std::string N(double value) { return FormatNumber(value); }
 
-std::string FormatNames(const std::vector<std::string>& names) {
-  if (names.empty()) return "(none)";
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "'" : ", '") + n + "'";
-  return out;
-}
-
 std::string FormatVector(const Eigen::Ref<const Eigen::VectorXd>& v) {
   std::string out = "[";
   for (Eigen::Index i = 0; i < v.size(); ++i) {

@@ -2,6 +2,7 @@
 
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_system.h"
+#include "poincare/framework/system_names.h"
 #include "poincare/testing/internal/missing_inputs.h"
 #include "poincare/testing/internal/named_items.h"
 #include "poincare/testing/internal/report_format.h"
@@ -18,7 +19,7 @@ template <typename GetPort>
 std::string ListPorts(int count, GetPort get) {
   std::vector<std::string> names;
   for (int i = 0; i < count; ++i) names.push_back(get(i).get_name());
-  return internal::FormatNames(names);
+  return QuoteNames(names);
 }
 }  // namespace
 
@@ -110,7 +111,7 @@ SystemHarness& SystemHarness::SetContinuousState(const Eigen::Ref<const Eigen::V
                         "' has ", system_->num_continuous_states(),
                         " continuous states but the value ", internal::FormatVector(x),
                         " has size ", x.size(), "; its elements are ",
-                        internal::FormatNames(internal::ContinuousStateNames(*system_)), ".");
+                        QuoteNames(internal::ContinuousStateNames(*system_)), ".");
   context_->SetContinuousStateVector(x);
   return *this;
 }
@@ -143,7 +144,7 @@ int SystemHarness::FindLeafWithDiscreteState(std::string_view leaf, const char* 
   POINCARE_THROW_UNLESS(with_state.size() == 1, function, ": ",
                         with_state.empty() ? "no leaf of system '" : "several leaves of system '",
                         system_->GetPathName(), "' have discrete state",
-                        with_state.empty() ? "" : " (" + internal::FormatNames(with_state) + ")",
+                        with_state.empty() ? "" : " (" + QuoteNames(with_state) + ")",
                         with_state.empty() ? "." : "; name the leaf in the last argument.");
   return found;
 }

@@ -4,11 +4,11 @@
 /// parameters and leaves of a System (a leaf or a diagram) by name, with the error messages
 /// the harness and the checks share.
 ///
-/// Naming rule (the same as Simulator::StopAtGuard()): the full name of an item of a leaf
-/// is "<leaf path>/<name>", the leaf path being LeafSystem::GetPathName(); a name given by
-/// a user matches an item if it equals its full name or is a suffix of it that starts right
-/// after a '/'. A name that matches several items is ambiguous. Continuous-state elements
-/// without a declared name are "<leaf path>/x<i>", as in Simulator::EnableStateLogging().
+/// Naming rule: framework/system_names.h's, as everywhere: the full name of an item of a leaf
+/// is "<leaf path>/<name>", the leaf path being LeafSystem::GetPathName(); a name given by a
+/// user matches an item if it is its full name, its name relative to the system, or a unique
+/// suffix of it that starts right after a '/'. Continuous-state elements without a declared
+/// name are "<leaf path>/x<i>", as in Simulator::EnableStateLogging().
 
 #include <string>
 #include <string_view>

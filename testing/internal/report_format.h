@@ -13,8 +13,6 @@ namespace poincare::testing::internal {
 /// FormatNumber() (the shortest string that reads back to the same double), under the short
 /// name the checks' long message expressions use.
 std::string N(double value);
-/// "'a', 'b'" or "(none)".
-std::string FormatNames(const std::vector<std::string>& names);
 /// "[0.5, -1]" with shortest round-trip numbers.
 std::string FormatVector(const Eigen::Ref<const Eigen::VectorXd>& v);
 /// "[1, 0.5; 0.5, 2]": rows separated by "; ", each element with 6 significant digits (a

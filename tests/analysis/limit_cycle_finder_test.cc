@@ -373,12 +373,13 @@ TEST(LimitCycleFailureTest, InvalidOptionsAndNamesAreSummariesNotExceptions) {
   options.section = PoincareSection::AtGuard("bottom");
   summary = FindLimitCycle(vdp, *context, options);
   EXPECT_EQ(summary.termination_type, LimitCycleTermination::kInvalidOptions);
-  EXPECT_THAT(summary.message, ::testing::HasSubstr("no guard matches 'bottom'"));
+  EXPECT_THAT(summary.message, ::testing::HasSubstr("has no guard named 'bottom'"));
 
   options.section = VanDerPolSection().AddContinuousCoordinate("z");
   summary = FindLimitCycle(vdp, *context, options);
-  EXPECT_THAT(summary.message, ::testing::HasSubstr("no continuous-state element 'z'; its "
-                                                    "continuous states are 'x', 'y'"));
+  EXPECT_THAT(summary.message,
+              ::testing::HasSubstr("has no continuous-state element named 'z'; its "
+                                   "continuous-state elements are '(unnamed)/x', '(unnamed)/y'"));
 
   options.section = VanDerPolSection();
   options.residual_tolerance = -1.0;

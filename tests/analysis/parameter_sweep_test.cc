@@ -127,8 +127,8 @@ TEST(ParameterSweepTest, SimulationModeAndErrors) {
   options.axes[0].name = "omega";
   const ParameterSweepResult bad = SweepParameters(vdp, *context, options);
   EXPECT_FALSE(bad.succeeded());
-  EXPECT_THAT(bad.error, ::testing::HasSubstr("there is no numeric parameter 'omega'. The numeric "
-                                              "parameters of 'van_der_pol' are 'mu'"));
+  EXPECT_THAT(bad.error, ::testing::HasSubstr("has no numeric parameter named 'omega'; its numeric "
+                                              "parameters are 'van_der_pol/mu'"));
 }
 
 // Section 3.4: spectral radius against k_s at k_b = -2. Map (17) loses stability at

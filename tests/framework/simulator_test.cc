@@ -204,7 +204,7 @@ TEST(SimulatorStopTest, UnknownGuardNameListsTheGuards) {
   ball.set_name("ball");
   Simulator simulator(ball);
   EXPECT_THAT([&] { simulator.StopAtGuard("ceiling"); },
-              ThrowsWithMessage("no guard matches 'ceiling'. The guards are 'ball/floor'"));
+              ThrowsWithMessage("has no guard named 'ceiling'; its guards are 'ball/floor'"));
 }
 
 TEST(SimulatorStopTest, PredicateStopsTheRun) {

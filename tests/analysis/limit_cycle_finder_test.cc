@@ -380,12 +380,13 @@ TEST(LimitCycleFailureTest, ASectionNameThatDoesNotResolveThrows) {
   LimitCycleFinderOptions options;
   options.section = PoincareSection::AtGuard("bottom");
   EXPECT_THAT([&] { FindLimitCycle(vdp, *context, options); },
-              poincare::testing::ThrowsWithMessage("FindLimitCycle\\(\\): .*no guard matches "
+              poincare::testing::ThrowsWithMessage("FindLimitCycle\\(\\): .*has no guard named "
                                                    "'bottom'"));
   options.section = VanDerPolSection().AddContinuousCoordinate("z");
   EXPECT_THAT([&] { FindLimitCycle(vdp, *context, options); },
               poincare::testing::ThrowsWithMessage(
-                  "no continuous-state element 'z'; its continuous states are 'x', 'y'"));
+                  "has no continuous-state element named 'z'; its continuous-state elements "
+                  "are '\\(unnamed\\)/x', '\\(unnamed\\)/y'"));
 }
 
 TEST(LimitCycleFailureTest, AnInvalidToleranceThrowsWithTheFieldAndItsValue) {

@@ -242,8 +242,8 @@ class SemiQuadWalkerPlant final : public HybridSystem {
   Eigen::VectorXd phase3_start_;  // Phi_3(phase3_start_theta_)
   ScratchIndex<ContextWorkspace<MultibodyWorkspace>> workspace_;
   CacheIndex<ManipulatorTerms> terms_cache_;  // the manipulator_terms output's entry
-  int vdot_cache_ = -1;  // (v', lambda): 7 numbers
-  int state_port_ = -1;  // the outputs after HybridSystem's `mode`, in @system order
+  CacheEntryIndex vdot_cache_;  // (v', lambda): 7 numbers
+  OutputPortIndex state_port_;  // the outputs after HybridSystem's `mode`, in @system order
 };
 
 }  // namespace poincare::models

@@ -14,7 +14,7 @@ endif()
 
 option(POINCARE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(POINCARE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(POINCARE_BUILD_EXAMPLES "Build the examples and the command-line tool" ON)
+option(POINCARE_BUILD_EXAMPLES "Build the examples" ON)
 option(POINCARE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -24,6 +24,10 @@ poincare_find_dependency(Eigen3 libeigen3-dev 3.4 CONFIG)
 poincare_find_dependency(Simbody libsimbody-dev 3.7 CONFIG)
 poincare_find_dependency(urdfdom liburdfdom-dev "" CONFIG)
 poincare_find_dependency(Ceres libceres-dev 2.1 CONFIG)
+# The command-line tool parses its arguments with CLI11 and reads and writes JSON with
+# nlohmann-json (both header-only); the libraries need neither (analysis/json.h is opt in).
+poincare_find_dependency(CLI11 libcli11-dev 2.1 CONFIG)
+poincare_find_dependency(nlohmann_json nlohmann-json3-dev 3.2 CONFIG)
 find_package(Threads REQUIRED)
 if(POINCARE_BUILD_TESTS)
   poincare_find_dependency(GTest "libgtest-dev libgmock-dev" "" "")
@@ -52,13 +56,20 @@ endif()
 
 # Layers, each one library; dependencies point down:
 #   framework <- systems <- models <- diagrams;  systems <- analysis (any diagram);
-#   analysis, diagrams <- studies (the analysis of the seeds' diagrams);  testing for users' tests.
+#   analysis, diagrams <- studies (the analysis of the seeds' diagrams) <- cli (the `poincare`
+#   tool);  testing for users' tests.
 add_subdirectory(framework)
 add_subdirectory(systems)
 add_subdirectory(models)
 add_subdirectory(diagrams)
 add_subdirectory(analysis)
 add_subdirectory(studies)
+# The reports' JSON (analysis/json.h, studies/json.h): header-only and opt in, so that only
+# a program that includes them needs nlohmann-json; this target brings it.
+add_library(poincare_json INTERFACE)
+add_library(poincare::poincare_json ALIAS poincare_json)
+target_link_libraries(poincare_json INTERFACE poincare_analysis nlohmann_json::nlohmann_json)
+add_subdirectory(cli)
 add_subdirectory(testing)
 if(POINCARE_BUILD_EXAMPLES)
   add_subdirectory(examples)

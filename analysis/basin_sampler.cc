@@ -202,23 +202,4 @@ void BasinResult::WriteCsv(const std::string& path) const {
   WriteTextFile(path, ToCsv(), "BasinResult::WriteCsv()");
 }
 
-JsonValue BasinResult::ToJson() const {
-  JsonValue out = JsonValue::Object();
-  JsonValue names = JsonValue::Array();
-  for (const std::string& n : coordinate_names) names.Append(n);
-  JsonValue counts_json = JsonValue::Array();
-  for (int c : counts) counts_json.Append(c);
-  out.Set("coordinate_names", names).Set("counts", counts_json).Set("none", num_none)
-      .Set("no_return", num_no_return).Set("threads", num_threads)
-      .Set("wall_time_sec", wall_time_in_seconds).Set("stopped", stopped);
-  if (!error.empty()) out.Set("error", error);
-  JsonValue list = JsonValue::Array();
-  for (const BasinSample& s : samples)
-    if (s.computed)
-      list.Append(JsonValue::Object().Set("start", s.start).Set("end", s.end).Set("cycle", s.cycle)
-                    .Set("crossings", s.crossings).Set("time", s.time_sec).Set("message", s.message));
-  out.Set("samples", list);
-  return out;
-}
-
 }  // namespace poincare

@@ -24,7 +24,6 @@
 #include <Eigen/Core>
 
 #include "poincare/analysis/return_map.h"
-#include "poincare/framework/json_writer.h"
 
 namespace poincare {
 
@@ -101,7 +100,6 @@ struct BasinResult {
   /// Writes ToCsv() through an OutputFile (a failed write leaves no partial file).
   /// @throws std::exception if the file cannot be written completely.
   void WriteCsv(const std::string& path) const;
-  JsonValue ToJson() const;
 };
 
 class BasinSampler {

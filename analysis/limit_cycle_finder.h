@@ -28,7 +28,7 @@
 /// are the Floquet multipliers, one of which is 1 (perturbations along the flow): that trivial
 /// multiplier is identified (the eigenvalue whose eigenvector is most nearly parallel to the
 /// vector field; SplitTrivialMultiplier(), floquet.h) and reported apart from the others.
-/// LimitCycleSummaryToJson() (limit_cycle_json.h) writes the summary as JSON.
+/// analysis/json.h writes the summary as JSON (opt in: it needs nlohmann-json).
 ///
 /// Logging. Ceres reports some failures of a solve (a Jacobian that fails at the start, a
 /// non-finite residual) to glog's ERROR and WARNING logs, whatever its own logging options;

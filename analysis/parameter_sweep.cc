@@ -307,34 +307,4 @@ void ParameterSweepResult::WriteCsv(const std::string& path) const {
   WriteTextFile(path, ToCsv(), "ParameterSweepResult::WriteCsv()");
 }
 
-JsonValue ParameterSweepResult::ToJson() const {
-  JsonValue out = JsonValue::Object();
-  JsonValue axes = JsonValue::Array();
-  for (const std::string& a : axis_names) axes.Append(a);
-  out.Set("mode", mode == SweepMode::kLimitCycle ? "limit-cycle" : "simulation")
-      .Set("axes", axes)
-      .Set("threads", num_threads)
-      .Set("wall_time_sec", wall_time_in_seconds)
-      .Set("stopped", stopped);
-  if (!error.empty()) out.Set("error", error);
-  JsonValue list = JsonValue::Array();
-  for (const SweepPoint& p : points) {
-    if (!p.computed) continue;
-    JsonValue values = JsonValue::Array();
-    for (double v : p.values) values.Append(v);
-    JsonValue item = mode == SweepMode::kLimitCycle ? LimitCycleSummaryToJson(p.summary)
-                                                     : JsonValue::Object();
-    item.Set("values", values);
-    if (mode == SweepMode::kSimulation) {
-      item.Set("succeeded", p.succeeded)
-          .Set("end_time", p.end_time_sec >= 0.0 ? JsonValue(p.end_time_sec) : JsonValue())
-          .Set("final_state", p.final_state)
-          .Set("message", p.message);
-    }
-    list.Append(item);
-  }
-  out.Set("points", list);
-  return out;
-}
-
 }  // namespace poincare

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// SweepParameters: runs the limit-cycle finder, or a plain simulation, at every point of a
-/// grid of parameter values, in parallel, and tabulates the results (CSV, JSON).
+/// grid of parameter values, in parallel, and tabulates the results (CSV; JSON in json.h).
 ///
 /// A parameter is named as FindNumericParameter() names it: "hopper1/omega", "coupler/kappa_2",
 /// "map/k_s" (element k of a vector parameter: "leaf/name[k]"). An axis may instead carry its
@@ -31,8 +31,6 @@
 #include <Eigen/Core>
 
 #include "poincare/analysis/limit_cycle_finder.h"
-#include "poincare/analysis/limit_cycle_json.h"
-#include "poincare/framework/json_writer.h"
 #include "poincare/framework/simulator.h"
 
 namespace poincare {
@@ -118,9 +116,6 @@ struct ParameterSweepResult {
   /// Writes ToCsv() through an OutputFile (a failed write leaves no partial file).
   /// @throws std::exception if the file cannot be written completely.
   void WriteCsv(const std::string& path) const;
-  /// {"mode", "axes", "threads", "wall_time_sec", "stopped", "points": [{"values",
-  /// "converged", ...}]}, the computed points only.
-  JsonValue ToJson() const;
 };
 
 /// Runs the sweep. Never throws: a sweep that cannot start has `error` set; each point's

@@ -7,7 +7,8 @@ include(CMakePackageConfigHelpers)
 
 set(_poincare_targets)
 foreach(target poincare_framework poincare_systems poincare_multibody poincare_models
-               poincare_diagrams poincare_analysis poincare_studies poincare_testing)
+               poincare_diagrams poincare_analysis poincare_studies poincare_json
+               poincare_testing)
   if(TARGET ${target})
     list(APPEND _poincare_targets ${target})
   endif()

@@ -1,10 +1,10 @@
-# One executable per seed result, and the command-line tool.
+# One executable per seed result (the command-line tool is in cli/).
 file(GLOB _examples CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cc")
 foreach(src IN LISTS _examples)
   get_filename_component(name "${src}" NAME_WE)
   add_executable(${name} "${src}")
   target_compile_options(${name} PRIVATE ${POINCARE_WARNING_FLAGS})
-  target_link_libraries(${name} PRIVATE poincare_studies)
+  target_link_libraries(${name} PRIVATE poincare_studies poincare_json)
   # Each example runs in the test suite (label "examples") with its JSON report, so an
   # example that stops working fails CI.
   if(POINCARE_BUILD_TESTS)
@@ -24,8 +24,8 @@ if(POINCARE_BUILD_TESTS)
                          PROPERTIES LABELS examples)
   endforeach()
 endif()
-# Subfolders with their own CMakeLists.txt: the command-line tool (cli/), the testing
-# toolkit's worked example (testing/), and others.
+# Subfolders with their own CMakeLists.txt: the testing toolkit's worked example (testing/),
+# the tutorial (tutorial/), and others.
 file(GLOB _subdirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(dir IN LISTS _subdirs)
   if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")

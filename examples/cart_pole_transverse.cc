@@ -18,11 +18,11 @@
 #include <Eigen/Dense>
 
 #include "hybrid_example_flags.h"
+#include "poincare/analysis/json.h"
 #include "poincare/analysis/limit_cycle_finder.h"
 #include "poincare/analysis/periodic_riccati.h"
 #include "poincare/analysis/transverse_linearization.h"
 #include "poincare/framework/diagram_builder.h"
-#include "poincare/framework/json_writer.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/simulator.h"
 #include "poincare/models/cart_pole.h"
@@ -30,6 +30,8 @@
 
 namespace poincare::examples {
 namespace {
+
+using Json = nlohmann::ordered_json;
 
 struct Loop {
   std::unique_ptr<Diagram> diagram;
@@ -56,11 +58,10 @@ Eigen::VectorXcd Sorted(const Eigen::VectorXcd& values) {
   return out;
 }
 
-JsonValue ToJson(const Eigen::VectorXcd& values) {
-  JsonValue array = JsonValue::Array();
+Json ToJson(const Eigen::VectorXcd& values) {
+  Json array = Json::array();
   for (Eigen::Index i = 0; i < values.size(); ++i)
-    array.Append(JsonValue::Object().Set("re", values[i].real()).Set("im", values[i].imag()).Set(
-        "abs", std::abs(values[i])));
+    array.push_back({{"re", values[i].real()}, {"im", values[i].imag()}, {"abs", std::abs(values[i])}});
   return array;
 }
 
@@ -163,26 +164,27 @@ int DoMain(int argc, char** argv) {
                               riccati.summary().monodromy_matrix, periods);
 
   if (flags.Has("json")) {
-    JsonValue report = JsonValue::Object();
-    report.Set("k1", k1).Set("k3", k3).Set("theta0", theta0).Set("period_sec", lin.period_sec());
-    report.Set("riccati", JsonValue::Object()
-                              .Set("converged", riccati.summary().converged)
-                              .Set("iterations", riccati.summary().num_iterations)
-                              .Set("periodicity_error", riccati.summary().periodicity_error)
-                              .Set("min_eigenvalue", riccati.summary().min_eigenvalue)
-                              .Set("max_eigenvalue", riccati.summary().max_eigenvalue));
+    Json report = Json::object();
+    report["k1"] = k1;
+    report["k3"] = k3;
+    report["theta0"] = theta0;
+    report["period_sec"] = lin.period_sec();
+    report["riccati"] = {{"converged", riccati.summary().converged},
+                         {"iterations", riccati.summary().num_iterations},
+                         {"periodicity_error", riccati.summary().periodicity_error},
+                         {"min_eigenvalue", riccati.summary().min_eigenvalue},
+                         {"max_eigenvalue", riccati.summary().max_eigenvalue}};
     auto block = [&](const Result& res) {
-      return JsonValue::Object()
-          .Set("linear_multipliers", ToJson(res.linear))
-          .Set("finder_converged", res.finder.converged)
-          .Set("finder_multipliers", ToJson(res.finder.multipliers))
-          .Set("x_perp_start", JsonValue(res.x_perp_start))
-          .Set("x_perp_end", JsonValue(res.x_perp_end));
+      return Json{{"linear_multipliers", ToJson(res.linear)},
+                  {"finder_converged", res.finder.converged},
+                  {"finder_multipliers", ToJson(res.finder.multipliers)},
+                  {"x_perp_start", VectorToJson(res.x_perp_start)},
+                  {"x_perp_end", VectorToJson(res.x_perp_end)}};
     };
-    report.Set("periods", periods);
-    report.Set("without_transverse_controller", block(without));
-    report.Set("with_transverse_controller", block(with));
-    std::cout << report.Dump() << '\n';
+    report["periods"] = periods;
+    report["without_transverse_controller"] = block(without);
+    report["with_transverse_controller"] = block(with);
+    std::cout << DumpJson(report) << '\n';
     return 0;
   }
   std::printf("cart-pole, x = -%g theta - %g theta^3, orbit from rest at theta = %g rad: "

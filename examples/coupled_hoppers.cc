@@ -10,12 +10,14 @@
 #include <random>
 
 #include "hybrid_example_flags.h"
+#include "poincare/analysis/json.h"
 #include "poincare/diagrams/coupled_hoppers.h"
-#include "poincare/framework/json_writer.h"
 #include "poincare/framework/output_file.h"
 
 namespace poincare::examples {
 namespace {
+
+using Json = nlohmann::ordered_json;
 
 using diagrams::CoupledHoppers;
 using State = CoupledHoppers::InitialState;
@@ -122,21 +124,22 @@ int DoMain(int argc, char** argv) {
                  1200, 800);
   }
   if (flags.Has("json")) {
-    JsonValue report = JsonValue::Object();
-    report.Set("k_b", params.k_b).Set("k_s", params.k_s).Set("hops", hops);
-    report.Set("period_source", flags.Has("measured") ? "measured" : "model");
-    JsonValue initial = JsonValue::Array();
+    Json report = Json::object();
+    report["k_b"] = params.k_b;
+    report["k_s"] = params.k_s;
+    report["hops"] = hops;
+    report["period_source"] = flags.Has("measured") ? "measured" : "model";
+    Json initial = Json::array();
     for (const auto& s : params.initial_states)
-      initial.Append(JsonValue::Array().Append(s.height).Append(s.velocity));
-    report.Set("initial_states", initial);
-    report.Set("phase_difference", last.phase_difference);
-    report.Set("bottom_heights",
-               JsonValue::Array().Append(last.bottom_height_1).Append(last.bottom_height_2));
-    report.Set("period", last.period_1);
-    report.Set("hops_to_1e-3", to_1e3 < 0 ? JsonValue() : JsonValue(to_1e3));
-    report.Set("hops_to_1e-6", to_1e6 < 0 ? JsonValue() : JsonValue(to_1e6));
-    report.Set("events", static_cast<long long>(simulator.get_event_log().size()));
-    std::cout << report.Dump() << '\n';
+      initial.push_back(Json::array({s.height, s.velocity}));
+    report["initial_states"] = initial;
+    report["phase_difference"] = last.phase_difference;
+    report["bottom_heights"] = Json::array({last.bottom_height_1, last.bottom_height_2});
+    report["period"] = last.period_1;
+    report["hops_to_1e-3"] = to_1e3 < 0 ? Json() : Json(to_1e3);
+    report["hops_to_1e-6"] = to_1e6 < 0 ? Json() : Json(to_1e6);
+    report["events"] = static_cast<long long>(simulator.get_event_log().size());
+    std::cout << DumpJson(report) << '\n';
   } else {
     std::printf("after %d hops: phase difference %.12f, bottoms (%.12f, %.12f) m, period %.12f s\n",
                 hops, last.phase_difference, last.bottom_height_1, last.bottom_height_2,

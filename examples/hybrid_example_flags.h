@@ -1,6 +1,7 @@
 #pragma once
 // Shared by the seed-000 examples (single_hopper, coupled_hoppers, juggler): a small
-// command-line parser whose errors are one line, and the gnuplot runner of gnuplot_runner.h.
+// command-line parser whose errors are one line, and the gnuplot runner of the command-line
+// tool (cli/gnuplot_runner.h).
 
 #include <cstdio>
 #include <fstream>
@@ -12,11 +13,16 @@
 #include <string>
 #include <vector>
 
-#include "gnuplot_runner.h"
+#include "poincare/cli/gnuplot_runner.h"
 #include "poincare/framework/output_file.h"
 #include "poincare/framework/simulation_log.h"
 
 namespace poincare::examples {
+
+using cli::GnuplotQuote;
+using cli::PlotWithGnuplot;
+using cli::TemporaryFile;
+using cli::TemporaryFolder;
 
 /// Flags of the form --name VALUE or --name (a switch). Unknown flags, missing values and
 /// unparsable numbers throw std::invalid_argument with a one-line message.

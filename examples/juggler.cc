@@ -11,12 +11,14 @@
 #include <iostream>
 
 #include "hybrid_example_flags.h"
+#include "poincare/analysis/json.h"
 #include "poincare/diagrams/two_ball_juggler.h"
-#include "poincare/framework/json_writer.h"
 #include "poincare/framework/output_file.h"
 
 namespace poincare::examples {
 namespace {
+
+using Json = nlohmann::ordered_json;
 
 using diagrams::TwoBallJuggler;
 
@@ -98,15 +100,16 @@ int DoMain(int argc, char** argv) {
   }
   const auto& last = hits.back();
   if (flags.Has("json")) {
-    JsonValue report = JsonValue::Object();
-    report.Set("kappa_1", params.kappa_1).Set("kappa_2", params.kappa_2);
-    report.Set("restitution", params.restitution).Set("hits", num_hits);
-    report.Set("phase_difference", last.phase_difference);
-    report.Set("phase_velocities",
-               JsonValue::Array().Append(last.phase_velocity_1).Append(last.phase_velocity_2));
-    report.Set("hits_to_1e-3", to_1e3 < 0 ? JsonValue() : JsonValue(to_1e3));
-    report.Set("hits_to_1e-6", to_1e6 < 0 ? JsonValue() : JsonValue(to_1e6));
-    std::cout << report.Dump() << '\n';
+    Json report = Json::object();
+    report["kappa_1"] = params.kappa_1;
+    report["kappa_2"] = params.kappa_2;
+    report["restitution"] = params.restitution;
+    report["hits"] = num_hits;
+    report["phase_difference"] = last.phase_difference;
+    report["phase_velocities"] = Json::array({last.phase_velocity_1, last.phase_velocity_2});
+    report["hits_to_1e-3"] = to_1e3 < 0 ? Json() : Json(to_1e3);
+    report["hits_to_1e-6"] = to_1e6 < 0 ? Json() : Json(to_1e6);
+    std::cout << DumpJson(report) << '\n';
   } else {
     std::printf("after %d hits of ball 1: phase difference %.12f, phase velocities (%.12f, %.12f) 1/s\n",
                 num_hits, last.phase_difference, last.phase_velocity_1, last.phase_velocity_2);

@@ -17,22 +17,16 @@
 #include <Eigen/Dense>
 
 #include "hybrid_example_flags.h"
+#include "poincare/analysis/json.h"
 #include "poincare/analysis/limit_cycle_finder.h"
 #include "poincare/studies/semiquad_transverse.h"
-#include "poincare/framework/json_writer.h"
 #include "poincare/framework/output_file.h"
 #include "poincare/framework/simulator.h"
 
 namespace poincare::examples {
 namespace {
 
-JsonValue ToJson(const Eigen::VectorXcd& values) {
-  JsonValue array = JsonValue::Array();
-  for (int i = 0; i < values.size(); ++i) {
-    array.Append(JsonValue::Object().Set("re", values[i].real()).Set("im", values[i].imag()));
-  }
-  return array;
-}
+using Json = nlohmann::ordered_json;
 
 std::string Magnitudes(const Eigen::VectorXcd& values) {
   std::string out;
@@ -145,45 +139,44 @@ int DoMain(int argc, char** argv) {
   }
 
   if (flags.Has("json")) {
-    JsonValue report = JsonValue::Object();
-    JsonValue phases = JsonValue::Array();
+    Json report = Json::object();
+    Json phases = Json::array();
     for (int j = 0; j < 4; ++j) {
-      phases.Append(JsonValue::Object()
-                        .Set("phase", j + 1)
-                        .Set("theta_start", study->gait.theta_start[j])
-                        .Set("theta_end", study->gait.theta_end[j])
-                        .Set("thetadot_end", study->gait.theta_dot_end[j])
-                        .Set("duration", lin.phase_duration_sec(j)));
+      phases.push_back({{"phase", j + 1},
+                        {"theta_start", study->gait.theta_start[j]},
+                        {"theta_end", study->gait.theta_end[j]},
+                        {"thetadot_end", study->gait.theta_dot_end[j]},
+                        {"duration", lin.phase_duration_sec(j)}});
     }
-    report.Set("period_sec", lin.period_sec()).Set("phases", std::move(phases));
-    report.Set("closure_error", lin.closure_error());
-    report.Set("riccati", JsonValue::Object()
-                              .Set("converged", ric.converged)
-                              .Set("iterations", ric.num_iterations)
-                              .Set("periodicity_error", ric.periodicity_error)
-                              .Set("symmetry_error", ric.symmetry_error)
-                              .Set("min_eigenvalue", ric.min_eigenvalue)
-                              .Set("max_eigenvalue", ric.max_eigenvalue));
+    report["period_sec"] = lin.period_sec();
+    report["phases"] = std::move(phases);
+    report["closure_error"] = lin.closure_error();
+    report["riccati"] = {{"converged", ric.converged},
+                         {"iterations", ric.num_iterations},
+                         {"periodicity_error", ric.periodicity_error},
+                         {"symmetry_error", ric.symmetry_error},
+                         {"min_eigenvalue", ric.min_eigenvalue},
+                         {"max_eigenvalue", ric.max_eigenvalue}};
     for (int c = 0; c < 2; ++c) {
-      JsonValue pushes = JsonValue::Array();
+      Json pushes = Json::array();
       for (std::size_t k = 0; k < scales.size(); ++k) {
-        pushes.Append(JsonValue::Object()
-                          .Set("velocity_scale", scales[k])
-                          .Set("recovered", results[c].pushes[k].recovered)
-                          .Set("landings", static_cast<int>(results[c].pushes[k].landing_errors.size()))
-                          .Set("message", results[c].pushes[k].message));
+        pushes.push_back(
+            {{"velocity_scale", scales[k]},
+             {"recovered", results[c].pushes[k].recovered},
+             {"landings", static_cast<int>(results[c].pushes[k].landing_errors.size())},
+             {"message", results[c].pushes[k].message}});
       }
-      JsonValue block = JsonValue::Object();
-      block.Set("linear_multipliers", ToJson(results[c].linear))
-          .Set("finder_converged", results[c].finder.converged)
-          .Set("finder_multipliers", ToJson(results[c].finder.multipliers))
-          .Set("spectral_radius", results[c].finder.spectral_radius)
-          .Set("period_sec", results[c].finder.period_sec)
-          .Set("pushes", std::move(pushes));
-      if (!ratios[c].empty()) block.Set("error_over_amplitude", JsonValue(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(ratios[c].data(), 3))));
-      report.Set(Name(controls[c]), std::move(block));
+      Json block = Json::object();
+      block["linear_multipliers"] = MultipliersToJson(results[c].linear);
+      block["finder_converged"] = results[c].finder.converged;
+      block["finder_multipliers"] = MultipliersToJson(results[c].finder.multipliers);
+      block["spectral_radius"] = results[c].finder.spectral_radius;
+      block["period_sec"] = results[c].finder.period_sec;
+      block["pushes"] = std::move(pushes);
+      if (!ratios[c].empty()) block["error_over_amplitude"] = ratios[c];
+      report[Name(controls[c])] = std::move(block);
     }
-    std::cout << report.Dump() << '\n';
+    std::cout << DumpJson(report) << '\n';
     return 0;
   }
   std::printf("SemiQuad hybrid orbit: period %.6f s (single support), closure %.1e\n",

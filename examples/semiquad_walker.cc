@@ -19,11 +19,13 @@
 #include "hybrid_example_flags.h"
 #include "poincare/studies/gait_check.h"
 #include "poincare/analysis/limit_cycle_finder.h"
+#include "poincare/studies/json.h"
 #include "poincare/studies/semiquad_walk.h"
-#include "poincare/framework/json_writer.h"
 
 namespace poincare::examples {
 namespace {
+
+using Json = nlohmann::ordered_json;
 
 struct WalkCase {
   std::string name;
@@ -74,19 +76,17 @@ int DoMain(int argc, char** argv) {
   for (const SemiQuadWalkReport& w : walks) ok = ok && !w.fell && w.steps_completed == steps;
 
   if (flags.Has("json")) {
-    JsonValue report = JsonValue::Object();
-    report.Set("gait_check", gait.ToJson());
-    JsonValue walk_json = JsonValue::Object();
-    for (std::size_t k = 0; k < cases.size(); ++k) walk_json.Set(cases[k].name, walks[k].ToJson());
-    report.Set("walks", std::move(walk_json));
-    report.Set("dynamic_double_support_cycle",
-               JsonValue::Object()
-                   .Set("converged", cycle.converged)
-                   .Set("period_sec", cycle.period_sec)
-                   .Set("spectral_radius", cycle.spectral_radius)
-                   .Set("message", cycle.message));
-    report.Set("ok", ok);
-    std::cout << report.Dump() << '\n';
+    Json report = Json::object();
+    report["gait_check"] = gait;
+    Json walk_json = Json::object();
+    for (std::size_t k = 0; k < cases.size(); ++k) walk_json[cases[k].name] = walks[k];
+    report["walks"] = std::move(walk_json);
+    report["dynamic_double_support_cycle"] = {{"converged", cycle.converged},
+                                              {"period_sec", cycle.period_sec},
+                                              {"spectral_radius", cycle.spectral_radius},
+                                              {"message", cycle.message}};
+    report["ok"] = ok;
+    std::cout << DumpJson(report) << '\n';
     return ok ? 0 : 1;
   }
   std::cout << gait.FormatTable() << '\n';

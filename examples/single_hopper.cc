@@ -10,13 +10,15 @@
 #include <optional>
 
 #include "hybrid_example_flags.h"
-#include "poincare/framework/json_writer.h"
+#include "poincare/analysis/json.h"
 #include "poincare/framework/output_file.h"
 #include "poincare/framework/simulator.h"
 #include "poincare/models/vertical_hopper.h"
 
 namespace poincare::examples {
 namespace {
+
+using Json = nlohmann::ordered_json;
 
 int DoMain(int argc, char** argv) {
   const Flags flags(argc, argv,
@@ -59,7 +61,7 @@ int DoMain(int argc, char** argv) {
     times.push_back(status.time_sec());
   }
   double map_error = 0.0, period_error = 0.0;
-  JsonValue bottoms_json = JsonValue::Array(), periods_json = JsonValue::Array();
+  Json bottoms_json = Json::array(), periods_json = Json::array();
   std::optional<OutputFile> csv;
   if (flags.Has("csv")) {
     csv.emplace(flags.GetString("csv"), "--csv");
@@ -72,8 +74,8 @@ int DoMain(int argc, char** argv) {
     const double period = times[n + 1] - times[n];
     map_error = std::max(map_error, std::abs(bottoms[n + 1] - f));
     period_error = std::max(period_error, std::abs(period - s));
-    bottoms_json.Append(bottoms[n]);
-    periods_json.Append(period);
+    bottoms_json.push_back(bottoms[n]);
+    periods_json.push_back(period);
     if (csv)
       csv->stream() << n << ',' << times[n] << ',' << bottoms[n] << ',' << bottoms[n + 1] << ','
                     << f << ',' << period << ',' << s << '\n';
@@ -108,12 +110,16 @@ int DoMain(int argc, char** argv) {
           1200, 500);
   }
   if (flags.Has("json")) {
-    JsonValue report = JsonValue::Object();
-    report.Set("omega", params.omega).Set("beta", params.beta).Set("k_b", k_b);
-    report.Set("bottom_heights", bottoms_json).Set("periods", periods_json);
-    report.Set("final_bottom_height", bottoms.back());
-    report.Set("max_map_error", map_error).Set("max_period_error", period_error);
-    std::cout << report.Dump() << '\n';
+    Json report = Json::object();
+    report["omega"] = params.omega;
+    report["beta"] = params.beta;
+    report["k_b"] = k_b;
+    report["bottom_heights"] = bottoms_json;
+    report["periods"] = periods_json;
+    report["final_bottom_height"] = bottoms.back();
+    report["max_map_error"] = map_error;
+    report["max_period_error"] = period_error;
+    std::cout << DumpJson(report) << '\n';
   } else {
     std::printf("hop  bottom x_b [m]        period [s]        |x_b' - f(x_b)|  |T - s(x_b)|\n");
     for (int n = 0; n < hops; ++n)

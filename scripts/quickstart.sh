@@ -22,7 +22,7 @@ jobs="${JOBS:-$(nproc)}"
 
 packages=(build-essential cmake ninja-build pkg-config
           libeigen3-dev libsimbody-dev liburdfdom-dev libceres-dev
-          libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox graphviz)
+          libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox graphviz)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -45,12 +45,7 @@ cmake --build "$build_dir" -j "$jobs"
 
 case "$mode" in
   run)
-    if [ -x "$build_dir/examples/cli/poincare" ]; then
-      "$build_dir/examples/cli/poincare" limit-cycle coupled-hoppers
-    else
-      echo "quickstart: the command-line tool is not built; running the framework tests instead"
-      ctest --test-dir "$build_dir" -L framework --output-on-failure
-    fi
+    "$build_dir/cli/poincare" limit-cycle coupled-hoppers
     ;;
   test)
     ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"

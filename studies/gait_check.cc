@@ -155,39 +155,6 @@ double CalcSemiQuadPhase1StartVelocity(const models::SemiQuadOptions& model_opti
   return v_plus[0] + v_plus[3] + v_plus[4] + v_plus[5] + v_plus[6];
 }
 
-JsonValue SemiQuadGaitCheckPhase::ToJson() const {
-  JsonValue j = JsonValue::Object();
-  j.Set("phase", phase)
-      .Set("theta_start", theta_start)
-      .Set("thetadot_start", thetadot_start)
-      .Set("theta_end", theta_end)
-      .Set("thetadot_end", thetadot_end)
-      .Set("duration", duration)
-      .Set("min_normal_force", min_normal_force)
-      .Set("max_abs_friction_ratio", max_abs_friction_ratio)
-      .Set("max_abs_integral", max_abs_integral)
-      .Set("ending", ending)
-      .Set("feasible", feasible);
-  return j;
-}
-
-JsonValue SemiQuadGaitCheck::ToJson() const {
-  JsonValue model = JsonValue::Object();
-  model.Set("mass_centre", mass_centre_reading)
-      .Set("inertia", inertia_reading)
-      .Set("phase1_start", phase1_start)
-      .Set("friction_coefficient", friction_coefficient);
-  JsonValue list = JsonValue::Array();
-  for (const SemiQuadGaitCheckPhase& p : phases) list.Append(p.ToJson());
-  JsonValue j = JsonValue::Object();
-  j.Set("model", std::move(model))
-      .Set("phases", std::move(list))
-      .Set("single_support_duration", single_support_duration)
-      .Set("ok", ok)
-      .Set("message", message);
-  return j;
-}
-
 std::string SemiQuadGaitCheck::FormatTable() const {
   std::string out = internal::StrCat("SemiQuad Appendix B gait, reduced dynamics (mass centre: ",
                                      mass_centre_reading, ", inertia: ", inertia_reading,

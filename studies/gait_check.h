@@ -22,7 +22,6 @@
 #include <vector>
 
 #include "poincare/analysis/reduced_dynamics.h"
-#include "poincare/framework/json_writer.h"
 #include "poincare/framework/simulator.h"
 #include "poincare/models/semiquad_gait.h"
 #include "poincare/models/semiquad_model.h"
@@ -100,10 +99,6 @@ struct SemiQuadGaitCheckPhase {
   std::string ending;
   /// min_normal_force > 0 and max_abs_friction_ratio < mu.
   bool feasible = false;
-
-  /// {"phase", "theta_start", "thetadot_start", "theta_end", "thetadot_end", "duration",
-  /// "min_normal_force", "max_abs_friction_ratio", "max_abs_integral", "ending", "feasible"}.
-  JsonValue ToJson() const;
 };
 
 /// The result of CheckSemiQuadGait().
@@ -124,8 +119,6 @@ struct SemiQuadGaitCheck {
   /// One line: the phase boundaries and the verdict.
   std::string message = "CheckSemiQuadGait() was not called.";
 
-  /// {"model": {...readings}, "phases": [...], "single_support_duration", "ok", "message"}.
-  JsonValue ToJson() const;
   /// A fixed-width table, one row per phase, for the command-line tool.
   std::string FormatTable() const;
 };

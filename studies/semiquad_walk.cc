@@ -354,52 +354,6 @@ SemiQuadWalkReport SimulateSemiQuadWalk(const SemiQuadWalkOptions& options) {
   return report;
 }
 
-JsonValue SemiQuadWalkReport::ToJson() const {
-  JsonValue steps_json = JsonValue::Array();
-  for (const SemiQuadStepRecord& r : steps)
-    steps_json.Append(JsonValue::Object()
-                          .Set("step", r.step)
-                          .Set("time", r.time_sec)
-                          .Set("theta", r.theta)
-                          .Set("thetadot", r.theta_dot)
-                          .Set("theta_deviation", r.theta_deviation)
-                          .Set("thetadot_deviation", r.theta_dot_deviation));
-  JsonValue by_mode = JsonValue::Object();
-  const char* names[5] = {"phase1", "phase2", "phase3", "phase4", "double_support"};
-  for (int m = 0; m < 5; ++m)
-    by_mode.Set(names[m], std::isfinite(min_normal_force_by_mode_N[m])
-                              ? JsonValue(min_normal_force_by_mode_N[m])
-                              : JsonValue());
-  JsonValue integral = JsonValue::Array();
-  for (double v : max_abs_integral) integral.Append(v);
-  return JsonValue::Object()
-      .Set("controller", controller)
-      .Set("motors", motors)
-      .Set("double_support", double_support)
-      .Set("steps_requested", steps_requested)
-      .Set("steps_completed", steps_completed)
-      .Set("fell", fell)
-      .Set("zeno", zeno)
-      .Set("fall_reason", fall_reason)
-      .Set("message", message)
-      .Set("final_time", final_time_sec)
-      .Set("step_length", step_length_m)
-      .Set("step_time", step_time_sec)
-      .Set("speed", speed_m_per_s)
-      .Set("step_measures_unavailable", step_measures_unavailable.empty()
-                                            ? JsonValue()
-                                            : JsonValue(step_measures_unavailable))
-      .Set("min_normal_force", std::isfinite(min_normal_force_N) ? JsonValue(min_normal_force_N)
-                                                                 : JsonValue())
-      .Set("min_normal_force_by_mode", by_mode)
-      .Set("min_rear_normal_force", std::isfinite(min_rear_normal_force_N)
-                                        ? JsonValue(min_rear_normal_force_N)
-                                        : JsonValue())
-      .Set("max_abs_integral", integral)
-      .Set("deviation_growth", deviation_growth)
-      .Set("steps", steps_json);
-}
-
 void SemiQuadWalkReport::WriteCsv(const std::string& path) const {
   POINCARE_THROW_UNLESS(!samples.empty(), "SemiQuadWalkReport::WriteCsv(): no trajectory was "
                         "recorded; set SemiQuadWalkOptions::record_trajectory.");

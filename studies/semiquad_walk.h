@@ -24,7 +24,6 @@
 
 #include "poincare/analysis/limit_cycle_finder.h"
 #include "poincare/diagrams/semiquad_walker.h"
-#include "poincare/framework/json_writer.h"
 #include "poincare/framework/simulator.h"
 #include "poincare/systems/multibody/multibody_model.h"
 
@@ -128,14 +127,6 @@ struct SemiQuadWalkReport {
   std::vector<Eigen::VectorXd> samples;
   static std::vector<std::string> CsvColumns();
 
-  /// {"controller", "motors", "double_support", "steps_requested", "steps_completed",
-  /// "fell", "zeno", "fall_reason", "message", "final_time", "step_length", "step_time",
-  /// "speed" (these three null, with "step_measures_unavailable" saying why, when fewer
-  /// than two steps were completed), "min_normal_force", "min_normal_force_by_mode", "min_rear_normal_force" (null
-  /// where not modelled), "max_abs_integral" (phases
-  /// 1-4), "deviation_growth", "steps": [{"step", "time", "theta", "thetadot",
-  /// "theta_deviation", "thetadot_deviation"}]}.
-  JsonValue ToJson() const;
   /// @throws std::exception if nothing was recorded or the file cannot be written.
   void WriteCsv(const std::string& path) const;
 };

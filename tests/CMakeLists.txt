@@ -1,6 +1,6 @@
 include(GoogleTest)
 # One folder per layer; one executable per *_test.cc (see cmake/PoincareHelpers.cmake).
-foreach(layer framework systems models diagrams analysis studies testing)
+foreach(layer framework systems models diagrams analysis studies cli testing)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt")
     add_subdirectory(${layer})
   endif()

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "poincare/analysis/basin_sampler.h"
+#include "poincare/analysis/json.h"
 #include "poincare/studies/coupled_hoppers_section.h"
 #include "poincare/diagrams/coupled_hoppers.h"
 #include "poincare/diagrams/two_ball_juggler.h"
@@ -63,7 +64,7 @@ TEST(ParameterSweepTest, AStoppedSweepKeepsTheComputedPointsOnly) {
   for (int k = 0; k < 10; ++k) EXPECT_EQ(result.points[k].computed, k < 4) << k;
   const std::string csv = result.ToCsv();
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 4);  // the header and 4 rows
-  EXPECT_THAT(result.ToJson().Dump(), ::testing::HasSubstr("\"stopped\":true"));
+  EXPECT_THAT(DumpJson(nlohmann::ordered_json(result)), ::testing::HasSubstr("\"stopped\":true"));
   // Stopped before it starts: nothing computed.
   const ParameterSweepResult none = SweepParameters(vdp, *context, options);
   EXPECT_EQ(none.num_computed(), 0);
@@ -90,7 +91,7 @@ TEST(ParameterSweepTest, VanDerPolPeriodAlongMuWithContinuation) {
                                          "spectral_radius,stable,iterations,simulations,mu1_re,"
                                          "mu1_im,mu1_abs,x,message\n"));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
-  const std::string json = result.ToJson().Dump();
+  const std::string json = DumpJson(nlohmann::ordered_json(result));
   EXPECT_THAT(json, ::testing::HasSubstr("\"axes\":[\"mu\"]"));
   EXPECT_THAT(json, ::testing::HasSubstr("\"multipliers\":[{\"re\":"));
 }
@@ -278,7 +279,7 @@ TEST(BasinSamplerTest, VanDerPolStartsAllReachTheCycle) {
   EXPECT_TRUE(stopped.stopped);
   EXPECT_EQ(stopped.counts[0], 0);
   EXPECT_EQ(stopped.ToCsv(), "start:x,cycle,crossings,time_sec,end:x,message\n");
-  EXPECT_THAT(stopped.ToJson().Dump(), ::testing::HasSubstr("\"stopped\":true"));
+  EXPECT_THAT(DumpJson(nlohmann::ordered_json(stopped)), ::testing::HasSubstr("\"stopped\":true"));
 }
 
 TEST(BasinSamplerTest, RandomJugglerStartsEndOutOfPhase) {

@@ -1,1 +1,1 @@
-poincare_add_tests(DEPS poincare_studies poincare_testing)
+poincare_add_tests(DEPS poincare_studies poincare_testing poincare_json)

@@ -14,6 +14,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "poincare/studies/json.h"
 #include "poincare/systems/multibody_manipulator.h"
 
 namespace poincare {
@@ -216,7 +217,7 @@ TEST(GaitCheckTest, OtherAngleConventionsFailAndTheMirrorImageIsTheSame) {
 }
 
 TEST(GaitCheckTest, JsonHasTheCommandLineFields) {
-  const std::string json = DefaultCheck().ToJson().Dump();
+  const std::string json = DumpJson(nlohmann::ordered_json(DefaultCheck()));
   for (const char* key : {"\"phase\":", "\"theta_start\":", "\"thetadot_start\":",
                           "\"theta_end\":", "\"thetadot_end\":", "\"duration\":",
                           "\"min_normal_force\":", "\"max_abs_integral\":", "\"phases\":",

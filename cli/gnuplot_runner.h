@@ -33,7 +33,7 @@
 
 extern char** environ;
 
-namespace poincare::examples {
+namespace poincare::cli {
 
 /// `text` as a gnuplot single-quoted string literal. @throws std::invalid_argument if it
 /// contains a control character (a line break would end the script's line).
@@ -213,4 +213,4 @@ inline std::string PlotWithGnuplot(const std::string& output, const std::string&
   }
 }
 
-}  // namespace poincare::examples
+}  // namespace poincare::cli

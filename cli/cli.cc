@@ -1,10 +1,9 @@
-#include "cli.h"
+#include "poincare/cli/cli.h"
 
 #include <signal.h>
 
 #include <algorithm>
 #include <atomic>
-#include <charconv>
 #include <csignal>
 #include <cerrno>
 #include <cmath>
@@ -19,11 +18,12 @@
 #include <sstream>
 #include <thread>
 
-#include "../gnuplot_runner.h"
-#include "poincare/studies/gait_check.h"
-#include "poincare/analysis/limit_cycle_json.h"
+#include "poincare/analysis/json.h"
 #include "poincare/analysis/parameter_sweep.h"
-#include "poincare/analysis/system_paths.h"
+#include "poincare/cli/arguments.h"
+#include "poincare/cli/entries/builtin.h"
+#include "poincare/cli/gnuplot_runner.h"
+#include "poincare/cli/parameters.h"
 #include "poincare/framework/error.h"
 #include "poincare/framework/graphviz.h"
 #include "poincare/framework/output_file.h"
@@ -31,102 +31,7 @@
 
 namespace poincare::cli {
 
-std::string ParameterSpec::Check(double value) const {
-  if (!choices.empty()) {
-    if (value == std::floor(value) && value >= 0 && value < static_cast<double>(choices.size()))
-      return "";
-    return "must be one of " + ListChoices();
-  }
-  if (!std::isfinite(value)) return std::isnan(value) ? "must be a number" : "must be finite";
-  std::ostringstream out;
-  out.precision(12);
-  if (min_open ? !(value > min) : !(value >= min)) {
-    out << "must be " << (min_open ? "> " : ">= ") << min;
-    return out.str();
-  }
-  if (max_open ? !(value < max) : !(value <= max)) {
-    out << "must be " << (max_open ? "< " : "<= ") << max;
-    return out.str();
-  }
-  if (integer && value != std::floor(value)) return "must be a whole number";
-  return "";
-}
-
-std::string ParameterSpec::FormatRange() const {
-  if (!choices.empty()) return "";
-  const bool low = std::isfinite(min), high = std::isfinite(max);
-  std::ostringstream out;
-  out.precision(6);
-  if (low && high) {
-    out << (min_open ? "(" : "[") << min << ", " << max << (max_open ? ")" : "]");
-  } else if (low) {
-    out << (min_open ? "> " : ">= ") << min;
-  } else if (high) {
-    out << (max_open ? "< " : "<= ") << max;
-  }
-  if (integer) out << (low || high ? ", " : "") << "whole";
-  return out.str();
-}
-
-int ParameterSpec::FindChoice(const std::string& text) const {
-  const auto it = std::find(choices.begin(), choices.end(), text);
-  return it == choices.end() ? -1 : static_cast<int>(it - choices.begin());
-}
-
-std::string ParameterSpec::ListChoices() const {
-  std::string out;
-  for (const std::string& c : choices) out += (out.empty() ? "" : ", ") + c;
-  return out;
-}
-
-std::string ParameterSpec::FormatValue(double value) const {
-  if (!choices.empty() && Check(value).empty()) return choices[static_cast<size_t>(value)];
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-
-void DiagramRegistry::Register(DiagramEntry entry) {
-  POINCARE_THROW_UNLESS(!entry.name.empty(), "DiagramRegistry::Register(): the name is empty.");
-  POINCARE_THROW_UNLESS(Find(entry.name) == nullptr, "DiagramRegistry::Register(): a diagram '",
-                        entry.name, "' is registered already.");
-  POINCARE_THROW_UNLESS(static_cast<bool>(entry.make), "DiagramRegistry::Register(): diagram '",
-                        entry.name, "' has no make function.");
-  entries_.push_back(std::move(entry));
-}
-
-const DiagramEntry* DiagramRegistry::Find(std::string_view name) const {
-  for (const DiagramEntry& e : entries_)
-    if (e.name == name) return &e;
-  return nullptr;
-}
-
-std::string DiagramRegistry::ListNames() const {
-  std::string out;
-  for (const DiagramEntry& e : entries_) out += (out.empty() ? "" : ", ") + e.name;
-  return out;
-}
-
-const DiagramRegistry& GetBuiltinDiagrams() {
-  static const DiagramRegistry registry = [] {
-    DiagramRegistry r;
-    RegisterBuiltinDiagrams(&r);
-    return r;
-  }();
-  return registry;
-}
-
 namespace {
-
-// A usage error: one line, exit status 2.
-struct UsageError {
-  std::string message;
-};
-// A command that ran and failed: one line, exit status 1.
-struct RunError {
-  std::string message;
-};
 
 constexpr const char* kUsage =
     "usage: poincare COMMAND [NAME] [OPTIONS]\n"
@@ -140,7 +45,7 @@ constexpr const char* kUsage =
     "  limit-cycle NAME          find its limit cycle: period, fixed point, multipliers\n"
     "  sweep NAME --param P=A:B:N   the limit cycle over a grid of parameter values\n"
     "  graph NAME                the block diagram as Graphviz DOT\n"
-    "  gait-check semiquad       the SemiQuad gait's reduced dynamics, phase by phase\n"
+    "  gait-check GAIT           a gait's reduced dynamics, phase by phase\n"
     "  help [COMMAND]            this text, or a command's\n"
     "\n"
     "Run 'poincare COMMAND --help' for a command's options. Exit status: 0 on success, 1 if\n"
@@ -148,21 +53,25 @@ constexpr const char* kUsage =
     "not be written), 2 for a usage error (found before anything runs), 130 or 143 for a\n"
     "sweep stopped by SIGINT or SIGTERM (its computed points are written).\n";
 
-std::string CommandUsage(const std::string& command) {
+std::string CommandUsage(const DiagramRegistry& registry, const std::string& command) {
   const std::string set =
-      "  --set P=V        set parameter P (see 'poincare list'); repeatable\n";
+      "  --set P=V        set parameter P (see 'poincare list'); repeatable\n"
+      "  --params FILE    parameters from a JSON object of name -> value, such as\n"
+      "                   {\"kb\": -1.5, \"controller\": \"pid\"}; with --set, each given once\n";
   if (command == "list")
     return "usage: poincare list [--json]\n\nLists the diagrams, their parameters and defaults.\n";
   if (command == "simulate")
-    return "usage: poincare simulate NAME [--set P=V]... [--csv FILE] [--plot FILE] [--json]\n\n"
+    return "usage: poincare simulate NAME [--set P=V]... [--params FILE] [--csv FILE] [--plot FILE]\n"
+           "                         [--json]\n\n"
            "Simulates the diagram for its 'duration' parameter (seconds; for the maps, "
            "iterations)\nand reports the final state and the events.\n\n" + set +
            "  --csv FILE       write the sampled state (or the map's output) as CSV\n"
            "  --plot FILE      plot it with gnuplot (FILE.png, FILE.svg or FILE.pdf)\n"
            "  --json           print one JSON object instead of text\n";
   if (command == "limit-cycle")
-    return "usage: poincare limit-cycle NAME [--set P=V]... [--jacobian fd|variational]\n"
-           "                            [--threads N] [--verbose] [--json]\n\n"
+    return "usage: poincare limit-cycle NAME [--set P=V]... [--params FILE]\n"
+           "                            [--jacobian fd|variational] [--threads N] [--verbose]\n"
+           "                            [--json]\n\n"
            "Finds the diagram's limit cycle as a fixed point of its return map and reports "
            "the\nperiod, the fixed point, the multipliers and the stability verdict, next to "
            "the\nclosed forms of the seed where there are any.\n\n" + set +
@@ -174,7 +83,7 @@ std::string CommandUsage(const std::string& command) {
            "                   simulations, ...\n";
   if (command == "sweep")
     return "usage: poincare sweep NAME --param P=START:STOP:COUNT [--param ...] [--set P=V]...\n"
-           "                      [--threads N] [--jacobian fd|variational] [--csv FILE]\n"
+           "                      [--params FILE] [--threads N] [--jacobian fd|variational] [--csv FILE]\n"
            "                      [--plot FILE] [--json]\n\n"
            "Finds the limit cycle at every point of a grid of parameter values (the product of\n"
            "the --param axes, the last fastest), each point starting from the previous cycle;\n"
@@ -186,163 +95,23 @@ std::string CommandUsage(const std::string& command) {
            "  --plot FILE      plot the spectral radius against the first parameter (gnuplot;\n"
            "                   .png, .svg or .pdf)\n"
            "  --json           print one JSON object\n";
-  if (command == "gait-check")
-    return "usage: poincare gait-check semiquad [--json]\n\n"
-           "Runs the reduced dynamics of the SemiQuad's Appendix B gait phase by phase (Breivik's\n"
-           "thesis, section 3.6) and prints, per phase, where theta and theta' start and end,\n"
-           "the duration, the smallest normal force, the largest friction ratio and |I|.\n\n"
-           "  --json           print one JSON object: phases [{phase, theta_start,\n"
-           "                   thetadot_start, theta_end, thetadot_end, duration,\n"
-           "                   min_normal_force, max_abs_integral, ...}], ok, message\n";
+  if (command == "gait-check") {
+    std::string text =
+        "usage: poincare gait-check GAIT [--json]\n\n"
+        "Runs a gait's reduced dynamics phase by phase and prints, per phase, where theta and\n"
+        "theta' start and end, the duration, the smallest normal force, the largest friction\n"
+        "ratio and |I|.\n\n"
+        "  --json           print one JSON object: phases [{phase, theta_start,\n"
+        "                   thetadot_start, theta_end, thetadot_end, duration,\n"
+        "                   min_normal_force, max_abs_integral, ...}], ok, message\n\n"
+        "gaits:\n";
+    for (const GaitEntry& g : registry.gaits()) text += "  " + g.name + "\n      " + g.description + "\n";
+    return text;
+  }
   if (command == "graph")
-    return "usage: poincare graph NAME [--set P=V]...\n\nPrints the block diagram as Graphviz "
+    return "usage: poincare graph NAME [--set P=V]... [--params FILE]\n\nPrints the block diagram as Graphviz "
            "DOT (render with: dot -Tsvg -o d.svg).\n" + set;
   return kUsage;
-}
-
-struct ParsedArgs {
-  std::string command;
-  std::string name;
-  std::vector<std::string> sets;
-  std::vector<std::string> params;
-  bool json = false;
-  bool help = false;
-  bool verbose = false;
-  std::string csv, plot, jacobian;
-  int threads = -1;
-};
-
-double ParseNumber(const std::string& text, const std::string& what) {
-  double value = 0.0;
-  const char* begin = text.data();
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (text.empty()) throw UsageError{what + ": the value is empty"};
-  if (ec == std::errc::result_out_of_range && ptr == end)
-    throw UsageError{what + ": '" + text + "' is out of the range of a double (about 1.8e308)"};
-  if (ec != std::errc() || ptr != end || std::isnan(value))
-    throw UsageError{what + ": '" + text + "' is not a number"};
-  if (!std::isfinite(value)) throw UsageError{what + ": '" + text + "' is not finite"};
-  return value;
-}
-
-// The commands, for messages.
-constexpr const char* kCommandList = "list, simulate, limit-cycle, sweep, graph, gait-check, help";
-
-bool IsCommand(const std::string& name) {
-  static const std::vector<std::string> kCommands = {"list",  "simulate",   "limit-cycle", "sweep",
-                                                     "graph", "gait-check", "help"};
-  return std::find(kCommands.begin(), kCommands.end(), name) != kCommands.end();
-}
-
-ParsedArgs Parse(const std::vector<std::string>& args) {
-  ParsedArgs p;
-  if (args.empty()) {
-    p.help = true;
-    return p;
-  }
-  size_t i = 0;
-  if (args[0] == "--help" || args[0] == "-h") {
-    p.help = true;
-    if (args.size() > 1)
-      throw UsageError{"unexpected argument '" + args[1] + "' after " + args[0]};
-    return p;
-  }
-  p.command = args[i++];
-  if (!IsCommand(p.command))
-    throw UsageError{"unknown command '" + p.command + "'; the commands are " + kCommandList};
-  // The options each command takes.
-  std::map<std::string, std::vector<std::string>> allowed = {
-      {"list", {"--json"}},
-      {"simulate", {"--set", "--csv", "--plot", "--json"}},
-      {"limit-cycle", {"--set", "--jacobian", "--threads", "--verbose", "--json"}},
-      {"sweep", {"--param", "--set", "--threads", "--jacobian", "--csv", "--plot", "--json"}},
-      {"graph", {"--set"}},
-      {"gait-check", {"--json"}},
-      {"help", {}}};
-  const std::vector<std::string> with_value = {"--set", "--param", "--csv", "--plot",
-                                               "--jacobian", "--threads"};
-  std::vector<std::string> seen;  // the options that may be given once
-  while (i < args.size()) {
-    std::string arg = args[i++];
-    if (arg == "--help" || arg == "-h") {
-      p.help = true;
-      continue;
-    }
-    if (arg.rfind("--", 0) != 0) {
-      if (!p.name.empty())
-        throw UsageError{"unexpected argument '" + arg + "' (the " +
-                         (p.command == "help" ? "command" : "diagram") + " is '" + p.name + "')"};
-      if (arg.empty()) throw UsageError{"an empty argument where a name was expected"};
-      p.name = arg;
-      continue;
-    }
-    std::string value;
-    const size_t eq = arg.find('=');
-    const std::string option = eq == std::string::npos ? arg : arg.substr(0, eq);
-    const auto& ok = allowed[p.command];
-    if (std::find(ok.begin(), ok.end(), option) == ok.end()) {
-      const bool known = std::find(with_value.begin(), with_value.end(), option) != with_value.end() ||
-                         option == "--json" || option == "--verbose";
-      throw UsageError{known ? "option " + option + " is not used by '" + p.command + "'"
-                             : "unknown option '" + option + "'; see 'poincare " + p.command +
-                                   " --help'"};
-    }
-    const bool needs_value =
-        std::find(with_value.begin(), with_value.end(), option) != with_value.end();
-    if (needs_value) {
-      if (eq != std::string::npos) {
-        value = arg.substr(eq + 1);
-      } else {
-        if (i >= args.size()) throw UsageError{"option " + option + " needs a value"};
-        value = args[i++];
-      }
-      if (value.empty()) throw UsageError{"option " + option + " needs a value; it is empty"};
-    } else if (eq != std::string::npos) {
-      throw UsageError{"option " + option + " takes no value"};
-    }
-    if (option != "--set" && option != "--param") {
-      if (std::find(seen.begin(), seen.end(), option) != seen.end())
-        throw UsageError{"option " + option + " is given twice"};
-      seen.push_back(option);
-    }
-    if (option == "--set") p.sets.push_back(value);
-    if (option == "--param") p.params.push_back(value);
-    if (option == "--csv") p.csv = value;
-    if (option == "--plot") p.plot = value;
-    if (option == "--jacobian") p.jacobian = value;
-    if (option == "--json") p.json = true;
-    if (option == "--verbose") p.verbose = true;
-    if (option == "--threads") {
-      const double n = ParseNumber(value, "--threads");
-      if (n != std::floor(n) || n < 1 || n > 1024)
-        throw UsageError{"--threads " + value + ": must be an integer from 1 to 1024"};
-      p.threads = static_cast<int>(n);
-    }
-  }
-  if (p.command == "help" && !p.name.empty() && !IsCommand(p.name))
-    throw UsageError{"help: unknown command '" + p.name + "'; the commands are " + kCommandList};
-  return p;
-}
-
-std::string ParameterNames(const DiagramEntry& entry) {
-  std::string out;
-  for (const ParameterSpec& s : entry.parameters) out += (out.empty() ? "" : ", ") + s.name;
-  return out;
-}
-
-const ParameterSpec* FindSpec(const DiagramEntry& entry, const std::string& name) {
-  for (const ParameterSpec& s : entry.parameters)
-    if (s.name == name) return &s;
-  return nullptr;
-}
-
-// "NAME=..." -> NAME; throws a usage error naming `option` without one.
-std::string OptionName(const std::string& option, const std::string& text, const char* form) {
-  const size_t eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw UsageError{option + " " + text + ": expected " + form};
-  return text.substr(0, eq);
 }
 
 // Runs the entry's check of a combination of values; `where` says which values.
@@ -351,33 +120,6 @@ void CheckCombination(const DiagramEntry& entry, const ParameterValues& values,
   if (!entry.check) return;
   const std::string why = entry.check(values);
   if (!why.empty()) throw UsageError{where + ": " + why};
-}
-
-ParameterValues ParseSets(const DiagramEntry& entry, const std::vector<std::string>& sets) {
-  ParameterValues values;
-  for (const ParameterSpec& s : entry.parameters) values[s.name] = s.default_value;
-  std::map<std::string, std::string> given;
-  for (const std::string& set : sets) {
-    const std::string name = OptionName("--set", set, "NAME=VALUE");
-    const size_t eq = name.size();
-    const ParameterSpec* spec = FindSpec(entry, name);
-    if (spec == nullptr)
-      throw UsageError{"diagram '" + entry.name + "' has no parameter '" + name +
-                       "'; its parameters are " + ParameterNames(entry)};
-    if (given.count(name))
-      throw UsageError{"--set " + name + " is given twice (" + given[name] + " and " + set +
-                       "); give it once"};
-    given[name] = set;
-    const std::string text = set.substr(eq + 1);
-    if (!spec->choices.empty() && spec->FindChoice(text) < 0)
-      throw UsageError{"--set " + set + ": " + name + " must be one of " + spec->ListChoices()};
-    const double value = spec->choices.empty() ? ParseNumber(text, "--set " + set)
-                                               : static_cast<double>(spec->FindChoice(text));
-    const std::string why = spec->Check(value);
-    if (!why.empty()) throw UsageError{"--set " + set + ": " + name + " " + why};
-    values[name] = value;
-  }
-  return values;
 }
 
 std::unique_ptr<CliModel> MakeModel(const DiagramEntry& entry, const ParameterValues& values) {
@@ -399,13 +141,13 @@ std::string DescribeValues(const DiagramEntry& entry, const ParameterValues& val
 }
 
 // A parameter's value as JSON: the choice's name, or the number.
-JsonValue ValueToJson(const ParameterSpec& spec, double value) {
-  return spec.choices.empty() ? JsonValue(value) : JsonValue(spec.FormatValue(value));
+Json ValueToJson(const ParameterSpec& spec, double value) {
+  return spec.choices.empty() ? Json(value) : Json(spec.FormatValue(value));
 }
 
-JsonValue ValuesToJson(const DiagramEntry& entry, const ParameterValues& values) {
-  JsonValue out = JsonValue::Object();
-  for (const ParameterSpec& s : entry.parameters) out.Set(s.name, ValueToJson(s, values.at(s.name)));
+Json ValuesToJson(const DiagramEntry& entry, const ParameterValues& values) {
+  Json out = Json::object();
+  for (const ParameterSpec& s : entry.parameters) out[s.name] = ValueToJson(s, values.at(s.name));
   return out;
 }
 
@@ -427,14 +169,14 @@ std::string FormatParameters(const DiagramEntry& entry) {
 // with gnuplot's last message line if it fails.
 void Plot(const std::string& output, const std::string& commands, int width = 900,
           int height = 600) {
-  const std::string why = examples::PlotWithGnuplot(output, commands, width, height);
+  const std::string why = PlotWithGnuplot(output, commands, width, height);
   if (!why.empty()) throw RunError{"--plot " + output + ": " + why};
 }
 
 // `text` as a gnuplot string; a text gnuplot cannot hold is a usage error.
 std::string Quote(const std::string& text) {
   try {
-    return examples::GnuplotQuote(text);
+    return GnuplotQuote(text);
   } catch (const std::exception& e) {
     throw UsageError{e.what()};
   }
@@ -451,9 +193,9 @@ void CheckOutputs(const ParsedArgs& args) {
     if (!why.empty()) throw UsageError{option + " " + path + ": " + why};
   }
   if (args.plot.empty()) return;
-  if (examples::GnuplotTerminal(args.plot).empty())
+  if (GnuplotTerminal(args.plot).empty())
     throw UsageError{"--plot " + args.plot + ": the format is chosen from the extension: " +
-                     examples::GnuplotFormats()};
+                     GnuplotFormats()};
   if (!args.csv.empty()) {
     namespace fs = std::filesystem;
     // The same after normalisation (./a.png, a link to it), or the same file (a hard link).
@@ -471,7 +213,7 @@ void CheckOutputs(const ParsedArgs& args) {
       throw UsageError{"--csv " + args.csv + " and --plot " + args.plot +
                        " are the same file; the plot would overwrite the data"};
   }
-  if (!examples::HaveGnuplot())
+  if (!HaveGnuplot())
     throw RunError{"--plot " + args.plot +
                    ": gnuplot is not installed (Debian: apt-get install gnuplot-nox)"};
 }
@@ -479,24 +221,20 @@ void CheckOutputs(const ParsedArgs& args) {
 // ------------------------------------------------------------------------------------------
 int CommandList(const DiagramRegistry& registry, const ParsedArgs& args, std::ostream& out) {
   if (args.json) {
-    JsonValue list = JsonValue::Array();
+    Json list = Json::array();
     for (const DiagramEntry& e : registry.entries()) {
-      JsonValue params = JsonValue::Array();
+      Json params = Json::array();
       for (const ParameterSpec& s : e.parameters) {
-        JsonValue param = JsonValue::Object().Set("name", s.name)
-                              .Set("default", ValueToJson(s, s.default_value))
-                              .Set("description", s.description).Set("sweepable", s.sweepable);
-        if (!s.choices.empty()) {
-          JsonValue choices = JsonValue::Array();
-          for (const std::string& c : s.choices) choices.Append(c);
-          param.Set("choices", std::move(choices));
-        }
-        params.Append(std::move(param));
+        Json param = {{"name", s.name},
+                      {"default", ValueToJson(s, s.default_value)},
+                      {"description", s.description},
+                      {"sweepable", s.sweepable}};
+        if (!s.choices.empty()) param["choices"] = s.choices;
+        params.push_back(std::move(param));
       }
-      list.Append(JsonValue::Object().Set("name", e.name).Set("description", e.description)
-                      .Set("parameters", params));
+      list.push_back({{"name", e.name}, {"description", e.description}, {"parameters", params}});
     }
-    out << JsonValue::Object().Set("diagrams", list).Dump() << "\n";
+    out << DumpJson(Json{{"diagrams", list}}) << "\n";
     return 0;
   }
   for (const DiagramEntry& e : registry.entries())
@@ -558,10 +296,10 @@ const char* SignalName(int signal_number) { return signal_number == SIGTERM ? "S
 bool SimulateWithModelReport(const DiagramEntry& entry, const ParameterValues& values,
                              const CliModel& model, const ParsedArgs& args, std::ostream& out) {
   // A plot without --csv draws from a temporary CSV (removed on every way out).
-  std::optional<examples::TemporaryFile> scratch;
+  std::optional<TemporaryFile> scratch;
   std::string data = args.csv;
   if (data.empty() && !args.plot.empty()) {
-    scratch.emplace(examples::TemporaryFolder(), ".csv");
+    scratch.emplace(TemporaryFolder(), ".csv");
     data = scratch->path();
   }
   std::optional<CliSimulateReport> report;
@@ -586,11 +324,11 @@ bool SimulateWithModelReport(const DiagramEntry& entry, const ParameterValues& v
     Plot(args.plot, report->plot_commands, report->plot_width, report->plot_height);
   }
   if (args.json) {
-    report->json.Set("command", "simulate")
-        .Set("diagram", entry.name)
-        .Set("parameters", ValuesToJson(entry, values))
-        .Set("succeeded", report->succeeded);
-    out << report->json.Dump() << "\n";
+    report->json["command"] = "simulate";
+    report->json["diagram"] = entry.name;
+    report->json["parameters"] = ValuesToJson(entry, values);
+    report->json["succeeded"] = report->succeeded;
+    out << DumpJson(report->json) << "\n";
   } else {
     out << "poincare simulate " << entry.name << " (" << DescribeValues(entry, values) << ")\n"
         << report->text;
@@ -602,7 +340,7 @@ bool SimulateWithModelReport(const DiagramEntry& entry, const ParameterValues& v
 }
 
 int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostream& out) {
-  const ParameterValues values = ParseSets(entry, args.sets);
+  const ParameterValues values = ParseParameterValues(entry, args.sets, args.params_file).values;
   CheckOutputs(args);
   const std::unique_ptr<CliModel> model = MakeModel(entry, values);
   if (SimulateWithModelReport(entry, values, *model, args, out)) return 0;
@@ -692,10 +430,10 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
     }
   }
   if (!args.plot.empty()) {
-    std::optional<examples::TemporaryFile> scratch;
+    std::optional<TemporaryFile> scratch;
     std::string data = args.csv;
     if (data.empty()) {
-      scratch.emplace(examples::TemporaryFolder(), ".csv");
+      scratch.emplace(TemporaryFolder(), ".csv");
       data = scratch->path();
       log.WriteCsv(data);
     }
@@ -710,23 +448,21 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
     Plot(args.plot, script.str());
   }
   if (args.json) {
-    JsonValue state = JsonValue::Object();
-    for (size_t c = 0; c < names.size(); ++c) state.Set(names[c], final_values[c]);
-    JsonValue events = JsonValue::Object();
-    for (const auto& [name, count] : by_guard) events.Set(name, count);
-    out << JsonValue::Object()
-               .Set("command", "simulate")
-               .Set("diagram", entry.name)
-               .Set("parameters", ValuesToJson(entry, values))
-               .Set("succeeded", ok)
-               .Set("status", to_string(status.reason()))
-               .Set("message", message)
-               .Set("final_time", simulator.get_context().get_time())
-               .Set("final_state", state)
-               .Set("events", static_cast<int>(simulator.get_event_log().size()))
-               .Set("events_by_guard", events)
-               .Dump()
-        << "\n";
+    Json state = Json::object();
+    for (size_t c = 0; c < names.size(); ++c) state[names[c]] = final_values[c];
+    Json events = Json::object();
+    for (const auto& [name, count] : by_guard) events[name] = count;
+    const Json report = {{"command", "simulate"},
+                         {"diagram", entry.name},
+                         {"parameters", ValuesToJson(entry, values)},
+                         {"succeeded", ok},
+                         {"status", to_string(status.reason())},
+                         {"message", message},
+                         {"final_time", simulator.get_context().get_time()},
+                         {"final_state", state},
+                         {"events", static_cast<int>(simulator.get_event_log().size())},
+                         {"events_by_guard", events}};
+    out << DumpJson(report) << "\n";
   } else {
     out << "poincare simulate " << entry.name << " (" << DescribeValues(entry, values) << ")\n"
         << "  " << message << "\n"
@@ -802,7 +538,7 @@ void PrintCycleReport(const DiagramEntry& entry, const ParameterValues& values,
 }
 
 int CommandLimitCycle(const DiagramEntry& entry, const ParsedArgs& args, std::ostream& out) {
-  const ParameterValues values = ParseSets(entry, args.sets);
+  const ParameterValues values = ParseParameterValues(entry, args.sets, args.params_file).values;
   const std::unique_ptr<CliModel> model = MakeModel(entry, values);
   LimitCycleFinderOptions options = model->MakeFinderOptions();
   options.jacobian.method = ParseJacobian(args.jacobian);
@@ -810,11 +546,12 @@ int CommandLimitCycle(const DiagramEntry& entry, const ParsedArgs& args, std::os
   const std::unique_ptr<Context> context = model->MakeContext();
   const LimitCycleSummary summary = FindLimitCycle(model->get_system(), *context, options);
   if (args.json) {
-    JsonValue json = LimitCycleSummaryToJson(summary);
-    json.Set("command", "limit-cycle").Set("diagram", entry.name)
-        .Set("parameters", ValuesToJson(entry, values));
+    Json json = summary;
+    json["command"] = "limit-cycle";
+    json["diagram"] = entry.name;
+    json["parameters"] = ValuesToJson(entry, values);
     model->AddCycleReport(summary, nullptr, &json);
-    out << json.Dump() << "\n";
+    out << DumpJson(json) << "\n";
   } else if (args.verbose) {
     out << "poincare limit-cycle " << entry.name << " (" << DescribeValues(entry, values) << ")\n"
         << summary.FullReport();
@@ -829,7 +566,8 @@ int CommandLimitCycle(const DiagramEntry& entry, const ParsedArgs& args, std::os
 int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream& out) {
   if (args.params.empty())
     throw UsageError{"sweep needs at least one --param NAME=START:STOP:COUNT"};
-  ParameterValues values = ParseSets(entry, args.sets);
+  const GivenValues given = ParseParameterValues(entry, args.sets, args.params_file);
+  ParameterValues values = given.values;
   // Parse the axes first: the diagram is built at the sweep's first point, so that its first
   // cycle starts near its own parameters (and the others by continuation).
   struct AxisSpec {
@@ -853,10 +591,9 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
       if (a.name == name)
         throw UsageError{"--param " + name + " is given twice; a parameter is one axis of the "
                          "sweep"};
-    for (const std::string& set : args.sets)
-      if (set.substr(0, set.find('=')) == name)
-        throw UsageError{"--param " + param + ": " + name + " is also given with --set " + set +
-                         "; give it once"};
+    if (given.origin.count(name))
+      throw UsageError{"--param " + param + ": " + name + " is also given with " +
+                       given.origin.at(name) + "; give it once"};
     if (!spec->sweepable || !spec->choices.empty())
       throw UsageError{"--param " + param + ": parameter '" + name +
                        "' cannot be swept (it takes effect when the diagram is built); use --set"};
@@ -930,7 +667,7 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
     }
   }
   if (!args.plot.empty() && !result.stopped) {
-    examples::TemporaryFile data(examples::TemporaryFolder(), ".dat");
+    TemporaryFile data(TemporaryFolder(), ".dat");
     {
       std::ofstream file(data.path());
       file.precision(12);
@@ -948,10 +685,11 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
     Plot(args.plot, script.str());
   }
   if (args.json) {
-    JsonValue json = result.ToJson();
-    json.Set("command", "sweep").Set("diagram", entry.name)
-        .Set("parameters", ValuesToJson(entry, values));
-    out << json.Dump() << "\n";
+    Json json = result;
+    json["command"] = "sweep";
+    json["diagram"] = entry.name;
+    json["parameters"] = ValuesToJson(entry, values);
+    out << DumpJson(json) << "\n";
   } else {
     out << "poincare sweep " << entry.name << " (" << DescribeValues(entry, values) << "): "
         << result.points.size() << " points on " << result.num_threads << " threads, "
@@ -988,23 +726,24 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
   return 0;
 }
 
-int CommandGaitCheck(const ParsedArgs& args, std::ostream& out) {
-  if (args.name != "semiquad")
-    throw UsageError{"unknown gait '" + args.name + "'; the gaits are semiquad"};
-  const SemiQuadGaitCheck check = CheckSemiQuadGait();
+int CommandGaitCheck(const DiagramRegistry& registry, const ParsedArgs& args, std::ostream& out) {
+  const GaitEntry* gait = registry.FindGait(args.name);
+  if (gait == nullptr)
+    throw UsageError{"unknown gait '" + args.name + "'; the gaits are " + registry.ListGaitNames()};
+  CliGaitReport check = gait->run();
   if (args.json) {
-    JsonValue json = check.ToJson();
-    json.Set("command", "gait-check").Set("gait", "semiquad");
-    out << json.Dump() << "\n";
+    check.json["command"] = "gait-check";
+    check.json["gait"] = gait->name;
+    out << DumpJson(check.json) << "\n";
   } else {
-    out << check.FormatTable();
+    out << check.text;
   }
-  if (!check.ok) throw RunError{"gait-check semiquad: " + check.message};
+  if (!check.ok) throw RunError{"gait-check " + gait->name + ": " + check.message};
   return 0;
 }
 
 int CommandGraph(const DiagramEntry& entry, const ParsedArgs& args, std::ostream& out) {
-  const ParameterValues values = ParseSets(entry, args.sets);
+  const ParameterValues values = ParseParameterValues(entry, args.sets, args.params_file).values;
   const std::unique_ptr<CliModel> model = MakeModel(entry, values);
   out << GetGraphvizString(model->get_system());
   return 0;
@@ -1013,7 +752,7 @@ int CommandGraph(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
 }  // namespace
 
 int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  return RunCli(GetBuiltinDiagrams(), args, out, err);
+  return RunCli(GetBuiltinEntries(), args, out, err);
 }
 
 namespace {
@@ -1045,11 +784,11 @@ int RunCommand(const DiagramRegistry& registry, const std::vector<std::string>& 
       return 0;
     }
     if (parsed.command == "help") {
-      out << CommandUsage(parsed.name);
+      out << CommandUsage(registry, parsed.name);
       return 0;
     }
     if (parsed.help) {
-      out << CommandUsage(parsed.command);
+      out << CommandUsage(registry, parsed.command);
       const DiagramEntry* entry = registry.Find(parsed.name);
       if (entry != nullptr && parsed.command != "list" && parsed.command != "gait-check")
         out << "\nparameters of " << entry->name << ":\n" << FormatParameters(*entry);
@@ -1060,8 +799,9 @@ int RunCommand(const DiagramRegistry& registry, const std::vector<std::string>& 
       return CommandList(registry, parsed, out);
     }
     if (parsed.command == "gait-check") {
-      if (parsed.name.empty()) throw UsageError{"gait-check needs a gait name; the gaits are semiquad"};
-      return CommandGaitCheck(parsed, out);
+      if (parsed.name.empty())
+        throw UsageError{"gait-check needs a gait name; the gaits are " + registry.ListGaitNames()};
+      return CommandGaitCheck(registry, parsed, out);
     }
     if (parsed.name.empty())
       throw UsageError{parsed.command + " needs a diagram name; the diagrams are " +

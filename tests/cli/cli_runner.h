@@ -1,10 +1,10 @@
 #pragma once
-// Runs the command-line tool (examples/cli) in the test's process, for the CLI suites.
+// Runs the command-line tool (cli/) in the test's process, for the CLI suites.
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "cli.h"
+#include "poincare/cli/cli.h"
 
 namespace poincare::testing_cli {
 

@@ -1,47 +1,9 @@
 #pragma once
 /// @file
-/// The `poincare` command-line tool as a library: a registry of built-in diagrams and the
-/// commands that run on them (list, simulate, limit-cycle, sweep, graph, gait-check). main.cc
-/// only forwards its arguments to RunCli(); the tests call RunCli() directly.
-///
-///   poincare list
-///   poincare simulate NAME [--set P=V]... [--csv FILE] [--plot FILE] [--json]
-///   poincare limit-cycle NAME [--set P=V]... [--jacobian fd|variational] [--threads N]
-///                             [--verbose] [--json]
-///   poincare sweep NAME --param P=START:STOP:COUNT [--param ...] [--set P=V]...
-///                       [--threads N] [--csv FILE] [--plot FILE] [--json]
-///   poincare graph NAME [--set P=V]...
-///   poincare gait-check semiquad [--json]
-///
-/// A diagram joins the tool with one DiagramRegistry::Register() call (builtin_diagrams.cc):
-/// its name, its parameters (name, default, meaning, valid range or valid names) and a
-/// function that builds
-/// a CliModel from parameter values. Errors (unknown names, bad values, values out of range,
-/// a model that refuses its parameters, an option given twice, an output that cannot be
-/// written, a run larger than the limits below) print one line to the error stream and
-/// return a non-zero status: 2 for a usage error (found before anything is computed), 1 for
-/// a command that ran and failed (no cycle found, a simulation that stopped early or ended
-/// in a state the model cannot reach, a plot that could not be drawn, an output stream that
-/// failed), 128 + the signal (130 for SIGINT, 143 for SIGTERM) for a sweep that was
-/// interrupted (the points computed so far are written to its --csv file and printed).
-///
-/// Outputs. --csv and --plot files are checked before the computation starts (their folder
-/// exists and a file can be created in it; the two are not the same file) and written
-/// through OutputFile (a temporary file renamed on success: a failed write never leaves a
-/// partial file). The plot's format comes from the extension of --plot (.png, .svg, .pdf).
-/// Nothing from the command line reaches a shell: gnuplot is started with an argv, and the
-/// file names in its script are quoted as gnuplot strings (examples/gnuplot_runner.h).
-///
-/// Limits (refused before starting, with the limit in the message):
-///  - simulate: the run's log holds one sample per integration step. Its memory is bounded
-///    by kMaxLogBytes (1 GiB); each diagram's `duration` has a maximum derived from it and
-///    from the diagram's measured samples per simulated second (builtin_diagrams.cc), and a
-///    run whose log outgrows the budget anyway (other parameters, a stiffer run) stops with
-///    status 1 saying so.
-///  - sweep: at most kMaxSweepPoints grid points in all, and at most that many per axis.
-///    Each point keeps its summary and its cycle's context: measured 1.8 kB a point for
-///    juggler-map (maximum resident size of 1000 and 10000 points), more for a diagram with
-///    a larger state; a limit-cycle search per point also takes 10 ms to seconds.
+/// The command-line tool's registry: the parameters a diagram takes (ParameterSpec), the
+/// built model the commands run (CliModel), a diagram's entry (DiagramEntry), a gait's entry
+/// (GaitEntry), and the registry that holds them (DiagramRegistry). The commands (cli.h)
+/// read only these; every model's own entry is in cli/entries/.
 ///
 /// Units: SI, as each parameter's description says.
 
@@ -55,13 +17,18 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "poincare/analysis/limit_cycle_finder.h"
 #include "poincare/framework/context.h"
-#include "poincare/framework/json_writer.h"
 #include "poincare/framework/simulation_log.h"
 #include "poincare/framework/system.h"
 
 namespace poincare::cli {
+
+/// The tool's JSON reports (nlohmann-json; keys keep their insertion order). They are
+/// written with DumpJson() (analysis/json.h).
+using Json = nlohmann::ordered_json;
 
 /// One parameter a diagram accepts in --set and --param: a number, or one of a list of
 /// names (`choices`).
@@ -98,7 +65,7 @@ struct ParameterSpec {
   std::string FormatValue(double value) const;
 };
 
-/// The simulate command's memory budget for its log [bytes] (see the file comment).
+/// The simulate command's memory budget for its log [bytes] (cli.h says how it is used).
 inline constexpr double kMaxLogBytes = 1024.0 * 1024.0 * 1024.0;
 /// The largest sweep grid, in points.
 inline constexpr long long kMaxSweepPoints = 100000;
@@ -123,7 +90,7 @@ struct CliSimulateReport {
   std::string message;
   /// --json: the report as an object (the command adds "command", "diagram", "parameters"
   /// and "succeeded").
-  JsonValue json = JsonValue::Object();
+  Json json = Json::object();
   /// The text report (several lines).
   std::string text;
   /// gnuplot commands that draw the figures from the CSV file Simulate() wrote (after
@@ -150,7 +117,7 @@ class CliModel {
   /// Model-specific lines after the limit-cycle report (a phase difference, the closed
   /// forms to compare with), and the same as JSON members of `json`.
   virtual void AddCycleReport(const LimitCycleSummary& summary, std::ostream* out,
-                              JsonValue* json) const {
+                              Json* json) const {
     (void)summary;
     (void)out;
     (void)json;
@@ -188,36 +155,50 @@ struct DiagramEntry {
   std::function<std::string(const ParameterValues&)> check{};
 };
 
+/// What a gait check (GaitEntry::run) gives the gait-check command.
+struct CliGaitReport {
+  /// False when the gait fails its check: exit status 1 with `message`.
+  bool ok = false;
+  /// One line: the outcome.
+  std::string message;
+  /// --json: the report as an object (the command adds "command" and "gait").
+  Json json = Json::object();
+  /// The text report (a table).
+  std::string text;
+};
+
+/// A gait the gait-check command knows by name: a nominal gait whose reduced dynamics are
+/// checked phase by phase (no parameters).
+struct GaitEntry {
+  std::string name;         ///< "semiquad".
+  std::string description;  ///< One line.
+  /// Runs the check. May throw std::exception with a message.
+  std::function<CliGaitReport()> run;
+};
+
+/// The diagrams and gaits the tool knows. Each model or study registers its own entries
+/// (cli/entries/), and RegisterBuiltinEntries() (entries/builtin.h) calls those
+/// registrations from one list; the commands know no model by name.
 class DiagramRegistry {
  public:
   /// Adds a diagram. @throws std::exception if the name is taken or empty, or `make` is empty.
   void Register(DiagramEntry entry);
+  /// Adds a gait. @throws std::exception if the name is taken or empty, or `run` is empty.
+  void RegisterGait(GaitEntry entry);
   /// The entry named `name`, or null.
   const DiagramEntry* Find(std::string_view name) const;
+  /// The gait named `name`, or null.
+  const GaitEntry* FindGait(std::string_view name) const;
   const std::vector<DiagramEntry>& entries() const { return entries_; }
+  const std::vector<GaitEntry>& gaits() const { return gaits_; }
   /// The names, comma-separated, for messages.
   std::string ListNames() const;
+  /// The gaits' names, comma-separated, for messages ("none" if there is none).
+  std::string ListGaitNames() const;
 
  private:
   std::vector<DiagramEntry> entries_;
+  std::vector<GaitEntry> gaits_;
 };
-
-/// The registry with the built-in diagrams (single-hopper, coupled-hoppers, juggler,
-/// hopper-map, juggler-map, van-der-pol, semiquad-walker), made on first use.
-const DiagramRegistry& GetBuiltinDiagrams();
-/// Registers the built-in diagrams into `registry` (builtin_diagrams.cc).
-void RegisterBuiltinDiagrams(DiagramRegistry* registry);
-
-/// The juggler's physical check of a run (CliModel::CheckRun()): empty if every logged ball
-/// height (the columns named ".../b") stays at or above the paddle, b >= -1e-6 m; else
-/// which ball went below it, when, and where it ends.
-std::string FindBallBelowPaddle(const SignalLog& state_log);
-
-/// Runs the tool with `args` (without the program name) on the built-in diagrams, writing
-/// results to `out` and errors to `err`. Returns the exit status (0, 1 or 2; see above).
-int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
-/// The same with another registry.
-int RunCli(const DiagramRegistry& registry, const std::vector<std::string>& args,
-           std::ostream& out, std::ostream& err);
 
 }  // namespace poincare::cli

@@ -1,4 +1,4 @@
-// A fuzz-style test of the command-line tool's argument parser (examples/cli): thousands of
+// A fuzz-style test of the command-line tool's argument parser (cli/): thousands of
 // generated argument vectors (random tokens, truncated and mutated valid command lines,
 // unknown options, bad and huge numbers, empty strings, control characters, invalid UTF-8).
 // None may crash or throw out of RunCli(); each must end with status 0 (a legitimate run,
@@ -16,14 +16,11 @@
 
 #include <gtest/gtest.h>
 
-#ifdef POINCARE_HAVE_CLI
-#include "cli.h"
-#endif
+#include "poincare/cli/cli.h"
 
 namespace poincare {
 namespace {
 
-#ifdef POINCARE_HAVE_CLI
 namespace fs = std::filesystem;
 
 // The diagrams whose commands finish in milliseconds (the walker's are left out: a valid
@@ -217,9 +214,6 @@ TEST(CliFuzzTest, GeneratedArgumentVectorsEndCleanly) {
     EXPECT_NE(e.path().filename().string().rfind(".", 0), 0u) << e.path();
   fs::remove_all(folder);
 }
-#else
-TEST(CliFuzzTest, SkippedWithoutTheExamples) { GTEST_SKIP() << "built without examples/cli"; }
-#endif
 
 }  // namespace
 }  // namespace poincare

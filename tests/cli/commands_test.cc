@@ -1,4 +1,4 @@
-// The command-line tool `poincare` (examples/cli): its commands through RunCli(), its error
+// The command-line tool `poincare` (cli/): its commands through RunCli(), its error
 // messages and exit statuses, its JSON, and the executable itself.
 #include <array>
 #include <cmath>
@@ -14,15 +14,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#ifdef POINCARE_HAVE_CLI
-#include "cli.h"
-#include "cli_runner.h"
-#endif
+#include "poincare/cli/cli.h"
+#include "cli/cli_runner.h"
 
 namespace poincare {
 namespace {
 
-#ifdef POINCARE_HAVE_CLI
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
@@ -320,9 +317,6 @@ TEST(CliTest, TheExecutableRunsAndReportsErrorsWithItsStatus) {
   EXPECT_THAT(run("limit-cycle nope", &status), HasSubstr("unknown diagram 'nope'"));
   EXPECT_EQ(status, 2);
 }
-#else
-TEST(CliTest, SkippedWithoutTheExamples) { GTEST_SKIP() << "built without examples/cli"; }
-#endif
 
 }  // namespace
 }  // namespace poincare

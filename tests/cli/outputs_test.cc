@@ -1,4 +1,4 @@
-// The command-line tool (examples/cli) against hostile input: options given twice,
+// The command-line tool (cli/) against hostile input: options given twice,
 // parameters the model cannot run, outputs that cannot be written, paths that try to be
 // gnuplot code, runs too large to fit, interrupted sweeps, and the values it reports as
 // unknown rather than as a number.
@@ -23,19 +23,17 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#ifdef POINCARE_HAVE_CLI
-#include "cli.h"
+#include "poincare/cli/cli.h"
 #include "common/file_size_limit.h"
-#include "cli_runner.h"
-#include "van_der_pol.h"
-#endif
+#include "cli/cli_runner.h"
+#include "poincare/cli/entries/juggler.h"
+#include "poincare/cli/entries/van_der_pol.h"
 
 extern char** environ;
 
 namespace poincare {
 namespace {
 
-#ifdef POINCARE_HAVE_CLI
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
@@ -393,9 +391,6 @@ TEST(CliArgumentsTest, TheExecutableFailsWhenItsStandardOutputIsFull) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1);
 }
-#else
-TEST(CliOutputsTest, SkippedWithoutTheExamples) { GTEST_SKIP() << "built without examples/cli"; }
-#endif
 
 }  // namespace
 }  // namespace poincare

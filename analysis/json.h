@@ -129,18 +129,16 @@ inline void to_json(nlohmann::ordered_json& j, const LimitCycleSummary& s) {
   }
 }
 
-/// A sweep: {"mode", "axes", "threads", "wall_time_sec", "stopped", "error" (if any),
-/// "points": [...]}, the computed points only. A kLimitCycle point is its summary with its
-/// "values"; a kSimulation point has "values", "succeeded", "end_time", "final_state",
-/// "message".
+/// A sweep: {"mode", "axes", "threads", "wall_time_sec", "stopped", "points": [...]}, the
+/// computed points only. A kLimitCycle point is its summary with its "values"; a
+/// kSimulation point has "values", "succeeded", "end_time", "final_state", "message".
 inline void to_json(nlohmann::ordered_json& j, const ParameterSweepResult& result) {
   j = nlohmann::ordered_json::object();
   j["mode"] = result.mode == SweepMode::kLimitCycle ? "limit-cycle" : "simulation";
   j["axes"] = result.axis_names;
   j["threads"] = result.num_threads;
-  j["wall_time_sec"] = result.wall_time_in_seconds;
+  j["wall_time_sec"] = result.wall_time_sec;
   j["stopped"] = result.stopped;
-  if (!result.error.empty()) j["error"] = result.error;
   nlohmann::ordered_json points = nlohmann::ordered_json::array();
   for (const SweepPoint& p : result.points) {
     if (!p.computed) continue;
@@ -161,8 +159,8 @@ inline void to_json(nlohmann::ordered_json& j, const ParameterSweepResult& resul
 }
 
 /// A basin sampling: {"coordinate_names", "counts", "none", "no_return", "threads",
-/// "wall_time_sec", "stopped", "error" (if any), "samples": [{"start", "end", "cycle",
-/// "crossings", "time", "message"}]}, the computed samples only.
+/// "wall_time_sec", "stopped", "samples": [{"start", "end", "cycle", "crossings", "time",
+/// "message"}]}, the computed samples only.
 inline void to_json(nlohmann::ordered_json& j, const BasinResult& result) {
   j = nlohmann::ordered_json::object();
   j["coordinate_names"] = result.coordinate_names;
@@ -170,9 +168,8 @@ inline void to_json(nlohmann::ordered_json& j, const BasinResult& result) {
   j["none"] = result.num_none;
   j["no_return"] = result.num_no_return;
   j["threads"] = result.num_threads;
-  j["wall_time_sec"] = result.wall_time_in_seconds;
+  j["wall_time_sec"] = result.wall_time_sec;
   j["stopped"] = result.stopped;
-  if (!result.error.empty()) j["error"] = result.error;
   nlohmann::ordered_json samples = nlohmann::ordered_json::array();
   for (const BasinSample& s : result.samples) {
     if (!s.computed) continue;

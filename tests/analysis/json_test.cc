@@ -80,7 +80,7 @@ TEST(JsonTest, ASweepListsItsComputedPointsOnly) {
   result.mode = SweepMode::kSimulation;
   result.axis_names = {"mu"};
   result.num_threads = 2;
-  result.wall_time_in_seconds = 0.5;
+  result.wall_time_sec = 0.5;
   result.points.resize(2);
   result.points[0].computed = true;
   result.points[0].values = {1.5};

@@ -5,22 +5,14 @@
 /// command takes, at most once unless repeatable). What the values mean (a parameter's
 /// range, a file that can be written) the commands check (cli.cc, parameters.h).
 ///
-/// Errors are UsageError (exit status 2, found before anything runs) and RunError (status
-/// 1, a command that ran and failed); both are one line for the error stream.
+/// Errors are UsageError (exit status 2, found before anything runs; exit_status.h).
 
 #include <string>
 #include <vector>
 
-namespace poincare::cli {
+#include "poincare/cli/exit_status.h"
 
-/// A usage error: one line, exit status 2.
-struct UsageError {
-  std::string message;
-};
-/// A command that ran and failed: one line, exit status 1.
-struct RunError {
-  std::string message;
-};
+namespace poincare::cli {
 
 /// The commands, for messages ("list, simulate, ...").
 extern const char* const kCommandList;

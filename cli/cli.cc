@@ -165,21 +165,12 @@ std::string FormatParameters(const DiagramEntry& entry) {
   return out.str();
 }
 
-// Draws `commands` into `output` with gnuplot (examples/gnuplot_runner.h); throws RunError
+// Draws `commands` into `output` with gnuplot (gnuplot_runner.h); throws RunError
 // with gnuplot's last message line if it fails.
 void Plot(const std::string& output, const std::string& commands, int width = 900,
           int height = 600) {
   const std::string why = PlotWithGnuplot(output, commands, width, height);
   if (!why.empty()) throw RunError{"--plot " + output + ": " + why};
-}
-
-// `text` as a gnuplot string; a text gnuplot cannot hold is a usage error.
-std::string Quote(const std::string& text) {
-  try {
-    return GnuplotQuote(text);
-  } catch (const std::exception& e) {
-    throw UsageError{e.what()};
-  }
 }
 
 // The checks of the output options made before anything is computed: a plot format from
@@ -188,7 +179,7 @@ void CheckOutputs(const ParsedArgs& args) {
   for (const auto& [option, path] : {std::pair<std::string, std::string>{"--csv", args.csv},
                                      {"--plot", args.plot}}) {
     if (path.empty()) continue;
-    Quote(path);  // a name with a line break is refused here, not after the run
+    GnuplotQuote(path);  // a name with a line break is refused here, not after the run
     const std::string why = CheckOutputPath(path);
     if (!why.empty()) throw UsageError{option + " " + path + ": " + why};
   }
@@ -439,11 +430,11 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
     }
     std::ostringstream script;
     script << "set datafile separator ','\nset key outside\nset xlabel 'time [s]'\n"
-           << "set title " << Quote(entry.name + ": " + DescribeValues(entry, values)) << "\n"
+           << "set title " << GnuplotQuote(entry.name + ": " + DescribeValues(entry, values)) << "\n"
            << "plot ";
     for (size_t c = 0; c < names.size(); ++c)
-      script << (c ? ", " : "") << Quote(data) << " using 1:" << c + 2 << " with "
-             << (continuous ? "lines" : "linespoints") << " title " << Quote(names[c]);
+      script << (c ? ", " : "") << GnuplotQuote(data) << " using 1:" << c + 2 << " with "
+             << (continuous ? "lines" : "linespoints") << " title " << GnuplotQuote(names[c]);
     script << "\n";
     Plot(args.plot, script.str());
   }
@@ -677,10 +668,10 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
                                 data.path() + "'"};
     }
     std::ostringstream script;
-    script << "set xlabel " << Quote(result.axis_names[0]) << "\nset ylabel 'spectral radius'\n"
-           << "set title " << Quote(entry.name + ": spectral radius of the return map") << "\n"
-           << "set grid\nplot " << Quote(data.path()) << " using 1:2 with linespoints title "
-           << Quote(entry.name) << ", 1 with lines dashtype 2 title 'stability limit'\n";
+    script << "set xlabel " << GnuplotQuote(result.axis_names[0]) << "\nset ylabel 'spectral radius'\n"
+           << "set title " << GnuplotQuote(entry.name + ": spectral radius of the return map") << "\n"
+           << "set grid\nplot " << GnuplotQuote(data.path()) << " using 1:2 with linespoints title "
+           << GnuplotQuote(entry.name) << ", 1 with lines dashtype 2 title 'stability limit'\n";
     Plot(args.plot, script.str());
   }
   if (args.json) {
@@ -755,25 +746,6 @@ int RunCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
 }
 
 namespace {
-// A message as one line: control characters echoed from the command line (a line break in
-// a name) are written as escapes.
-std::string OneLine(const std::string& message) {
-  std::string out;
-  for (char c : message) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (c == '\n') {
-      out += "\\n";
-    } else if (u < 0x20 || u == 0x7f) {
-      char hex[8];
-      std::snprintf(hex, sizeof(hex), "\\x%02x", u);
-      out += hex;
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 int RunCommand(const DiagramRegistry& registry, const std::vector<std::string>& args,
                std::ostream& out, std::ostream& err) {
   try {
@@ -813,19 +785,12 @@ int RunCommand(const DiagramRegistry& registry, const std::vector<std::string>& 
     if (parsed.command == "limit-cycle") return CommandLimitCycle(*entry, parsed, out);
     if (parsed.command == "sweep") return CommandSweep(*entry, parsed, out);
     return CommandGraph(*entry, parsed, out);
-  } catch (const UsageError& e) {
-    err << "poincare: " << OneLine(e.message) << "\n";
-    return 2;
-  } catch (const RunError& e) {
-    err << "poincare: " << OneLine(e.message) << "\n";
-    return 1;
   } catch (const Interrupted& e) {
     out.flush();
     err << "poincare: " << OneLine(e.message) << "\n";
     return 128 + e.signal_number;
-  } catch (const std::exception& e) {
-    err << "poincare: " << OneLine(e.what()) << "\n";
-    return 1;
+  } catch (const std::exception&) {
+    return ReportCurrentException("poincare", err);  // UsageError: 2, the others: 1
   }
 }
 }  // namespace

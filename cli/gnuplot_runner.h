@@ -31,19 +31,22 @@
 #include <string>
 #include <vector>
 
+#include "poincare/cli/exit_status.h"
+
 extern char** environ;
 
 namespace poincare::cli {
 
-/// `text` as a gnuplot single-quoted string literal. @throws std::invalid_argument if it
-/// contains a control character (a line break would end the script's line).
+/// `text` as a gnuplot single-quoted string literal. @throws UsageError (exit_status.h) if
+/// it contains a control character (a line break would end the script's line): a name from
+/// the command line that cannot be plotted.
 inline std::string GnuplotQuote(const std::string& text) {
   std::string out = "'";
   for (char c : text) {
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
-      throw std::invalid_argument("'" + text.substr(0, 80) +
-                                  "' contains a control character (a line break?), which a "
-                                  "gnuplot script cannot hold");
+      throw UsageError("'" + text.substr(0, 80) +
+                       "' contains a control character (a line break?), which a gnuplot "
+                       "script cannot hold");
     out += c == '\'' ? std::string("''") : std::string(1, c);
   }
   return out + "'";

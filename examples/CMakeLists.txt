@@ -4,7 +4,7 @@ foreach(src IN LISTS _examples)
   get_filename_component(name "${src}" NAME_WE)
   add_executable(${name} "${src}")
   target_compile_options(${name} PRIVATE ${POINCARE_WARNING_FLAGS})
-  target_link_libraries(${name} PRIVATE poincare_studies poincare_json)
+  target_link_libraries(${name} PRIVATE poincare_studies poincare_json CLI11::CLI11)
   # Each example runs in the test suite (label "examples") with its JSON report, so an
   # example that stops working fails CI.
   if(POINCARE_BUILD_TESTS)

@@ -1,7 +1,7 @@
 #pragma once
-// Shared by the seed-000 examples (single_hopper, coupled_hoppers, juggler): a small
-// command-line parser whose errors are one line, and the gnuplot runner of the command-line
-// tool (cli/gnuplot_runner.h).
+// Shared by the examples: their command-line flags (on CLI11) whose errors are one line,
+// their main() with the tool's exit statuses (cli/exit_status.h), and the gnuplot runner of
+// the command-line tool (cli/gnuplot_runner.h).
 
 #include <cstdio>
 #include <fstream>
@@ -13,6 +13,9 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
+#include "poincare/cli/exit_status.h"
 #include "poincare/cli/gnuplot_runner.h"
 #include "poincare/framework/output_file.h"
 #include "poincare/framework/simulation_log.h"
@@ -24,35 +27,43 @@ using cli::PlotWithGnuplot;
 using cli::TemporaryFile;
 using cli::TemporaryFolder;
 
-/// Flags of the form --name VALUE or --name (a switch). Unknown flags, missing values and
-/// unparsable numbers throw std::invalid_argument with a one-line message.
+/// Flags of the form --name VALUE, --name=VALUE or --name (a switch), parsed with CLI11.
+/// Unknown flags, missing values and unparsable numbers throw cli::UsageError (exit status 2
+/// in RunExampleMain()) with a one-line message. A flag given twice keeps its last value.
 class Flags {
  public:
   Flags(int argc, char** argv, const std::map<std::string, bool>& known /* name -> takes value */,
         std::string usage)
       : usage_(std::move(usage)) {
-    for (int i = 1; i < argc; ++i) {
-      std::string arg = argv[i];
-      if (arg == "--help" || arg == "-h") {
-        help_ = true;
-        continue;
-      }
-      if (arg.rfind("--", 0) != 0) Fail("unexpected argument '" + arg + "'");
-      std::string name = arg.substr(2), value;
-      const auto eq = name.find('=');
-      if (eq != std::string::npos) {
-        value = name.substr(eq + 1);
-        name = name.substr(0, eq);
-      }
-      const auto it = known.find(name);
-      if (it == known.end()) Fail("unknown flag '--" + name + "'");
-      if (it->second && eq == std::string::npos) {
-        if (i + 1 >= argc) Fail("flag '--" + name + "' needs a value");
-        value = argv[++i];
-      } else if (!it->second && eq != std::string::npos) {
-        Fail("flag '--" + name + "' takes no value");
-      }
-      values_[name] = value;
+    CLI::App app;
+    app.set_help_flag();  // the example's own usage line
+    app.allow_extras();   // reported below, with what they are
+    std::map<std::string, CLI::Option*> options;
+    for (const auto& [name, takes_value] : known) {
+      CLI::Option* option = takes_value ? app.add_option("--" + name)->expected(1)
+                                        : app.add_flag("--" + name);
+      options[name] = option->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    }
+    CLI::Option* help = app.add_flag("-h,--help");
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ArgumentMismatch& e) {
+      // A value missing at the end: CLI11 says "--NAME: 1 required TEXT missing".
+      const std::string what = e.what();
+      Fail("flag '" + what.substr(0, what.find(':')) + "' needs a value");
+    } catch (const CLI::ParseError& e) {
+      Fail(e.what());
+    }
+    help_ = help->count() > 0;
+    for (const std::string& extra : app.remaining()) {
+      if (extra.rfind("--", 0) != 0) Fail("unexpected argument '" + extra + "'");
+      Fail("unknown flag '" + extra.substr(0, extra.find('=')) + "'");
+    }
+    for (const auto& [name, option] : options) {
+      if (option->count() == 0) continue;
+      const std::string value = option->results().back();
+      if (!known.at(name) && value != "true") Fail("flag '--" + name + "' takes no value");
+      values_[name] = known.at(name) ? value : std::string();
     }
   }
   bool help() const { return help_; }
@@ -87,7 +98,7 @@ class Flags {
     }
   }
   [[noreturn]] void Fail(const std::string& what) const {
-    throw std::invalid_argument(what + " (see --help)");
+    cli::ThrowUsageError(what, " (see --help)");
   }
 
  private:
@@ -157,18 +168,14 @@ inline int CheckStandardOutput(const char* program, int status) {
 }
 
 /// The whole of an example's main(): `do_main`, then CheckStandardOutput(). A usage error
-/// (std::invalid_argument) exits with status 2 and any other exception with 1, each said
-/// on stderr as "program: ...".
+/// (cli::UsageError, from Flags::Fail()) exits with status 2 and any other exception with 1,
+/// each said on stderr as "program: ..." (cli/exit_status.h, as the command-line tool does).
 inline int RunExampleMain(const char* program, int (*do_main)(int, char**), int argc,
                           char** argv) {
   try {
     return CheckStandardOutput(program, do_main(argc, argv));
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "%s: %s\n", program, e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", program, e.what());
-    return 1;
+  } catch (const std::exception&) {
+    return cli::ReportCurrentException(program, std::cerr);
   }
 }
 

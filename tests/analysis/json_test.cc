@@ -65,8 +65,9 @@ TEST(JsonTest, ASummaryHasItsFieldsInTheirOrderWithUnknownValuesNull) {
   summary.fixed_point = Eigen::VectorXd::Constant(1, 2.5);
   summary.multipliers = Eigen::VectorXcd::Constant(1, std::complex<double>(0.5, 0.0));
   summary.num_iterations = 3;
+  const std::string termination = to_string(summary.termination_type);
   EXPECT_EQ(DumpJson(Json(summary)),
-            std::string(R"({"converged":false,"termination":")") + to_string(summary.termination_type) +
+            R"({"converged":false,"termination":")" + termination +
                 R"(","message":")" + summary.message +
                 R"(","period":null,"coordinate_names":["x"],"fixed_point":[2.5],)"
                 R"("multipliers":[{"re":0.5,"im":0}],"spectral_radius":null,"stable":false,)"

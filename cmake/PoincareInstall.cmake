@@ -2,6 +2,9 @@
 # share/poincare/, and a CMake package so that an outside project can write
 #   find_package(poincare REQUIRED)
 #   target_link_libraries(app PRIVATE poincare::poincare_analysis poincare::poincare_diagrams)
+# and, for the reports' JSON (analysis/json.h, studies/json.h, which need nlohmann-json),
+#   find_package(poincare REQUIRED COMPONENTS json)
+#   target_link_libraries(app PRIVATE poincare::poincare_json)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

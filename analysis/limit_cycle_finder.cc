@@ -407,7 +407,7 @@ Outcome MakeLegs(Search* s, const Context& template_context) {
   POINCARE_THROW_UNLESS(s->options.initial_guess.size() == 0 || s->options.initial_guess.size() == n,
                         "FindLimitCycle(): LimitCycleFinderOptions::initial_guess has ",
                         s->options.initial_guess.size(), " elements; the section's coordinates "
-                        "are ", n, ": ", JoinQuoted(s->summary.coordinate_names), ".");
+                        "are ", n, ": ", QuoteNames(s->summary.coordinate_names), ".");
   try {
     // The names given to IgnoreInStateCheck() must be state elements.
     for (int i = 0; i < m; ++i)

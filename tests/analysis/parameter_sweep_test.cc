@@ -132,8 +132,8 @@ TEST(ParameterSweepTest, AnAxisThatNamesNoParameterThrowsAndListsTheParameters) 
   options.axes.push_back({.name = "omega", .values = {0.0, 1.0}});
   EXPECT_THAT([&] { SweepParameters(vdp, *context, options); },
               poincare::testing::ThrowsWithMessage(
-                  "SweepParameters\\(\\): .*there is no numeric parameter 'omega'. The numeric "
-                  "parameters of 'van_der_pol' are 'mu'"));
+                  "SweepParameters\\(\\): .*has no numeric parameter named 'omega'; its "
+                  "numeric parameters are 'van_der_pol/mu'"));
 }
 
 TEST(ParameterSweepTest, InvalidOptionsThrowWithTheField) {

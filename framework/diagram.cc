@@ -6,6 +6,7 @@
 #include "poincare/framework/evaluation_plan.h"
 #include "poincare/framework/leaf_context.h"
 #include "poincare/framework/leaf_system.h"
+#include "poincare/framework/system_names.h"
 
 namespace poincare {
 
@@ -79,14 +80,14 @@ Diagram::Diagram(std::vector<std::unique_ptr<System>> subsystems,
 Diagram::~Diagram() = default;
 
 const System& Diagram::GetSubsystemByName(std::string_view name) const {
-  std::string names;
+  std::vector<std::string> names;
   for (const auto& sub : subsystems_) {
     if (sub->get_name() == name) return *sub;
-    names += (names.empty() ? "'" : ", '") + sub->get_name() + "'";
+    names.push_back(sub->get_name());
   }
   internal::ThrowLogicError(internal::StrCat("Diagram::GetSubsystemByName(): diagram '",
                                              GetPathName(), "' has no subsystem named '", name,
-                                             "'; its subsystems are ", names, "."));
+                                             "'; its subsystems are ", QuoteNames(names), "."));
 }
 
 bool Diagram::HasSubsystemNamed(std::string_view name) const {

@@ -4,6 +4,7 @@
 #include <functional>
 
 #include "poincare/framework/leaf_context.h"
+#include "poincare/framework/system_names.h"
 
 namespace poincare {
 
@@ -20,26 +21,23 @@ const std::string& LeafSystem::get_numeric_parameter_name(NumericParameterIndex 
 }
 
 NumericParameterIndex LeafSystem::GetNumericParameterIndex(std::string_view name) const {
-  std::string names;
-  for (int i = 0; i < num_numeric_parameters(); ++i) {
+  for (int i = 0; i < num_numeric_parameters(); ++i)
     if (param_names_[i] == name) return i;
-    names += (names.empty() ? "'" : ", '") + param_names_[i] + "'";
-  }
   internal::ThrowLogicError(internal::StrCat(
       "LeafSystem::GetNumericParameterIndex(): system '", GetPathName(),
       "' has no numeric parameter named '", name, "'; its parameters are ",
-      names.empty() ? std::string("(none)") : names, "."));
+      QuoteNames(param_names_), "."));
 }
 
 const Guard& LeafSystem::GetGuard(std::string_view name) const {
-  std::string names;
+  std::vector<std::string> names;
   for (const auto& guard : guards_) {
     if (guard->get_name() == name) return *guard;
-    names += (names.empty() ? "'" : ", '") + guard->get_name() + "'";
+    names.push_back(guard->get_name());
   }
   internal::ThrowLogicError(internal::StrCat("LeafSystem::GetGuard(): system '", GetPathName(),
                                              "' has no guard named '", name, "'; its guards are ",
-                                             names.empty() ? std::string("(none)") : names, "."));
+                                             QuoteNames(names), "."));
 }
 
 bool LeafSystem::HasGuard(std::string_view name) const {
@@ -63,15 +61,14 @@ CacheEntryIndex LeafSystem::AddCacheEntry(std::unique_ptr<CacheEntryDeclaration>
 }
 
 CacheEntryIndex LeafSystem::GetCacheEntryIndex(std::string_view name) const {
-  std::string names;
+  std::vector<std::string> names;
   for (int c = 0; c < num_cache_entries(); ++c) {
     if (cache_entries_[c]->name == name) return c;
-    names += (names.empty() ? "'" : ", '") + cache_entries_[c]->name + "'";
+    names.push_back(cache_entries_[c]->name);
   }
   internal::ThrowLogicError(internal::StrCat(
       "LeafSystem::GetCacheEntryIndex(): system '", GetPathName(),
-      "' has no cache entry named '", name, "'; its entries are ",
-      names.empty() ? std::string("(none)") : names, "."));
+      "' has no cache entry named '", name, "'; its entries are ", QuoteNames(names), "."));
 }
 
 OutputPort& LeafSystem::DeclareVectorOutputPort(std::string name, int size, VectorCalc calc,

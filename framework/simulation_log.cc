@@ -37,10 +37,8 @@ Eigen::VectorXd SignalLog::Column(const std::string& name) const {
     for (int i = 0; i < num_samples(); ++i) column[i] = values_[i][c];
     return column;
   }
-  std::string names;
-  for (const auto& n : names_) names += (names.empty() ? "'" : ", '") + n + "'";
   internal::ThrowLogicError(internal::StrCat("SignalLog::Column(): no column named '", name,
-                                             "'; the columns are ", names, "."));
+                                             "'; the columns are ", QuoteNames(names_), "."));
 }
 
 void SignalLog::Add(double time_sec, const Eigen::VectorXd& value) {

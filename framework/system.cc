@@ -10,12 +10,9 @@ namespace poincare {
 namespace {
 template <typename Ports>
 std::string ListPortNames(const Ports& ports) {
-  std::string names;
-  for (const auto& port : ports) {
-    if (!names.empty()) names += ", ";
-    names += "'" + port->get_name() + "'";
-  }
-  return names.empty() ? std::string("(none)") : names;
+  std::vector<std::string> names;
+  for (const auto& port : ports) names.push_back(port->get_name());
+  return QuoteNames(names);
 }
 }  // namespace
 

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "poincare/framework/error.h"
+#include "poincare/framework/system_names.h"
 #include "poincare/systems/context_lookup.h"
 
 namespace poincare {
@@ -29,14 +30,14 @@ const std::string& HybridSystem::get_mode_name(int mode) const {
 }
 
 int HybridSystem::GetModeIndex(std::string_view name) const {
-  std::string names;
+  std::vector<std::string> names;
   for (int q = 0; q < num_modes(); ++q) {
     if (modes_[q].name == name) return q;
-    names += (names.empty() ? "'" : ", '") + modes_[q].name + "'";
+    names.push_back(modes_[q].name);
   }
-  internal::ThrowLogicError(internal::StrCat(
-      "HybridSystem::GetModeIndex(): system '", GetPathName(), "' has no mode '", name,
-      "'; its modes are ", names.empty() ? std::string("(none)") : names, "."));
+  internal::ThrowLogicError(internal::StrCat("HybridSystem::GetModeIndex(): system '",
+                                             GetPathName(), "' has no mode '", name,
+                                             "'; its modes are ", QuoteNames(names), "."));
 }
 
 const LeafContext& HybridSystem::GetMyLeafContext(const Context& context,
@@ -81,14 +82,14 @@ void HybridSystem::set_default_mode(std::string_view mode_name) {
 }
 
 const HybridSystem::Transition& HybridSystem::GetTransition(std::string_view name) const {
-  std::string names;
+  std::vector<std::string> names;
   for (const Transition& t : transitions_) {
     if (t.name == name) return t;
-    names += (names.empty() ? "'" : ", '") + t.name + "'";
+    names.push_back(t.name);
   }
-  internal::ThrowLogicError(internal::StrCat(
-      "HybridSystem::GetTransition(): system '", GetPathName(), "' has no transition '", name,
-      "'; its transitions are ", names.empty() ? std::string("(none)") : names, "."));
+  internal::ThrowLogicError(internal::StrCat("HybridSystem::GetTransition(): system '",
+                                             GetPathName(), "' has no transition '", name,
+                                             "'; its transitions are ", QuoteNames(names), "."));
 }
 
 std::vector<const HybridSystem::Transition*> HybridSystem::GetTransitionsFrom(int mode) const {

@@ -8,17 +8,12 @@
 
 #include "poincare/framework/error.h"
 #include "poincare/framework/leaf_context.h"
+#include "poincare/framework/system_names.h"
 #include "poincare/systems/context_lookup.h"
 
 namespace poincare {
 
 namespace {
-
-std::string QuotedList(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& name : names) out += (out.empty() ? "'" : ", '") + name + "'";
-  return out.empty() ? std::string("(none)") : out;
-}
 
 bool Contains(const std::vector<std::string>& names, const std::string& name) {
   for (const std::string& n : names)
@@ -152,7 +147,7 @@ int SimbodyPlant::FindJointVelocityIndex(const std::string& joint, const char* f
                         "': model '", model_.name(),
                         "' has no joint with a coordinate of this name; its joints with a "
                         "coordinate are ",
-                        QuotedList(model_.joint_names()), ".");
+                        QuoteNames(model_.joint_names()), ".");
   return model_.GetJointVelocityIndex(joint);
 }
 
@@ -167,7 +162,7 @@ int SimbodyPlant::AddPointOutput(const std::string& name, const std::string& lin
                           name, "' (on link '", p.link, "'); give each point its own name.");
   POINCARE_THROW_UNLESS(Contains(model_.link_names(), link), fn, ": point '", name,
                         "': model '", model_.name(), "' has no link '", link, "'; its links are ",
-                        QuotedList(model_.link_names()), ".");
+                        QuoteNames(model_.link_names()), ".");
   POINCARE_THROW_UNLESS(p_LoP_L.allFinite(), fn, ": point '", name, "' on link '", link,
                         "' has the offset (", p_LoP_L.x(), ", ", p_LoP_L.y(), ", ", p_LoP_L.z(),
                         ") m; expected finite numbers.");
@@ -217,7 +212,7 @@ void SimbodyPlant::set_default_positions(const Eigen::Ref<const Eigen::VectorXd>
   ThrowIfContextMade(fn);
   POINCARE_THROW_UNLESS(q.size() == nq_ && q.allFinite(), fn, ": plant '", GetPathName(),
                         "': q has size ", q.size(), (q.allFinite() ? "" : " and is not finite"),
-                        "; expected ", nq_, " finite elements (", QuotedList(model_.position_names()),
+                        "; expected ", nq_, " finite elements (", QuoteNames(model_.position_names()),
                         ").");
   Eigen::VectorXd x = default_continuous_state();
   x.head(nq_) = q;
@@ -230,7 +225,7 @@ void SimbodyPlant::set_default_velocities(const Eigen::Ref<const Eigen::VectorXd
   POINCARE_THROW_UNLESS(v.size() == nv_ && v.allFinite(), fn, ": plant '", GetPathName(),
                         "': v has size ", v.size(), (v.allFinite() ? "" : " and is not finite"),
                         "; expected ", nv_, " finite elements (",
-                        QuotedList(model_.velocity_names()), ").");
+                        QuoteNames(model_.velocity_names()), ").");
   Eigen::VectorXd x = default_continuous_state();
   x.tail(nv_) = v;
   set_default_continuous_state(x);
@@ -270,7 +265,7 @@ const OutputPort& SimbodyPlant::GetPointPositionOutputPort(const std::string& po
   }
   internal::ThrowLogicError(internal::StrCat("SimbodyPlant::GetPoint...OutputPort(): plant '",
                                              GetPathName(), "' has no point '", point,
-                                             "'; its points are ", QuotedList(names),
+                                             "'; its points are ", QuoteNames(names),
                                              ". Declare it with AddPointOutput()."));
 }
 
@@ -302,7 +297,7 @@ void SimbodyPlant::SetPositions(Context* context, const Eigen::Ref<const Eigen::
   LeafContext& leaf = internal::FindMutableLeafContext(*this, context, fn);
   POINCARE_THROW_UNLESS(q.size() == nq_, fn, ": plant '", GetPathName(), "': q has size ",
                         q.size(), "; expected num_positions() = ", nq_, " (",
-                        QuotedList(model_.position_names()), ").");
+                        QuoteNames(model_.position_names()), ").");
   leaf.GetMutableContinuousState().head(nq_) = q;
 }
 
@@ -311,7 +306,7 @@ void SimbodyPlant::SetVelocities(Context* context, const Eigen::Ref<const Eigen:
   LeafContext& leaf = internal::FindMutableLeafContext(*this, context, fn);
   POINCARE_THROW_UNLESS(v.size() == nv_, fn, ": plant '", GetPathName(), "': v has size ",
                         v.size(), "; expected num_velocities() = ", nv_, " (",
-                        QuotedList(model_.velocity_names()), ").");
+                        QuoteNames(model_.velocity_names()), ").");
   leaf.GetMutableContinuousState().tail(nv_) = v;
 }
 

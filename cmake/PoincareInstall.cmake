@@ -2,12 +2,16 @@
 # share/poincare/, and a CMake package so that an outside project can write
 #   find_package(poincare REQUIRED)
 #   target_link_libraries(app PRIVATE poincare::poincare_analysis poincare::poincare_diagrams)
+# and, for the reports' JSON (analysis/json.h, studies/json.h, which need nlohmann-json),
+#   find_package(poincare REQUIRED COMPONENTS json)
+#   target_link_libraries(app PRIVATE poincare::poincare_json)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 set(_poincare_targets)
 foreach(target poincare_framework poincare_systems poincare_multibody poincare_models
-               poincare_diagrams poincare_analysis poincare_studies poincare_testing)
+               poincare_diagrams poincare_analysis poincare_studies poincare_json
+               poincare_testing)
   if(TARGET ${target})
     list(APPEND _poincare_targets ${target})
   endif()

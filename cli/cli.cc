@@ -28,6 +28,7 @@
 #include "poincare/framework/graphviz.h"
 #include "poincare/framework/output_file.h"
 #include "poincare/framework/simulator.h"
+#include "poincare/framework/system_names.h"
 
 namespace poincare::cli {
 
@@ -392,13 +393,9 @@ int CommandSimulate(const DiagramEntry& entry, const ParsedArgs& args, std::ostr
   }
   const SignalLog& log = get_log();
   std::map<std::string, int> by_guard;
-  const std::string root_prefix = system.GetPathName() + "/";
-  for (const EventRecord& e : simulator.get_event_log().records()) {
-    std::string path = e.system_path;
-    if (path.rfind(root_prefix, 0) == 0) path = path.substr(root_prefix.size());
-    ++by_guard[path.empty() || path == system.GetPathName() ? e.guard_name
-                                                            : path + "/" + e.guard_name];
-  }
+  const std::string root_path = system.GetPathName();
+  for (const EventRecord& e : simulator.get_event_log().records())
+    ++by_guard[JoinSystemPath(GetRelativeName(e.system_path, root_path), e.guard_name)];
   std::vector<std::string> names = log.column_names();
   Eigen::VectorXd final_values = log.num_samples() > 0 ? log.sample(log.num_samples() - 1)
                                                        : simulator.get_context().CopyContinuousStateVector();

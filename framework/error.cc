@@ -15,6 +15,12 @@ namespace internal {
 
 void ThrowLogicError(const std::string& message) { throw std::logic_error(message); }
 void ThrowRuntimeError(const std::string& message) { throw std::runtime_error(message); }
+void ThrowInvalidArgument(std::string_view function, const std::string& what) {
+  throw std::invalid_argument(std::string(function) + "(): " + what);
+}
+void ThrowLogicError(std::string_view function, const std::string& what) {
+  throw std::logic_error(std::string(function) + "(): " + what);
+}
 
 void Abort(const char* condition, const char* file, int line) {
   std::fprintf(stderr,

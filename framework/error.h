@@ -32,6 +32,12 @@ std::string StrCat(const Args&... args) {
 
 [[noreturn]] void ThrowLogicError(const std::string& message);
 [[noreturn]] void ThrowRuntimeError(const std::string& message);
+/// Throws std::invalid_argument("function(): what"): an argument outside the domain of a
+/// closed-form function (the models' analytic maps).
+[[noreturn]] void ThrowInvalidArgument(std::string_view function, const std::string& what);
+/// Throws std::logic_error("function(): what"): an assumption of a closed form that the
+/// arguments break (the hoppers' alternation).
+[[noreturn]] void ThrowLogicError(std::string_view function, const std::string& what);
 [[noreturn]] void Abort(const char* condition, const char* file, int line);
 
 /// The demangled name of a C++ type, for messages ("double", "poincare::HopperMode").

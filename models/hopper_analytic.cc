@@ -18,11 +18,12 @@
 // The period is s_k(x_b) = t_d + t_f + t_c. The printed eq. (14) has (pi - theta_l) e^(+beta pi)
 // in place of (pi - theta_l) e^(-beta pi) / omega in its first term.
 
-#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "poincare/framework/error.h"
 
 namespace poincare::models {
 namespace {
@@ -32,87 +33,79 @@ constexpr double kPi = std::numbers::pi;
 // Slack for the alternation checks, which compare computed phases with 1.
 constexpr double kPhaseSlack = 1e-12;
 
-std::string Num(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
-
-[[noreturn]] void ThrowInvalid(const char* function, const std::string& what) {
-  throw std::invalid_argument(std::string(function) + "(): " + what);
-}
-
-[[noreturn]] void ThrowAssumption(const char* function, const std::string& what) {
-  throw std::logic_error(std::string(function) + "(): " + what);
-}
-
 void CheckParams(const char* function, const HopperParams& params) {
   if (!(std::isfinite(params.omega) && params.omega > 0.0)) {
-    ThrowInvalid(function, "HopperParams::omega = " + Num(params.omega) +
-                               " rad/s must be positive and finite.");
+    internal::ThrowInvalidArgument(function, "HopperParams::omega = " + FormatNumber(params.omega) +
+                                                 " rad/s must be positive and finite.");
   }
   if (!(std::isfinite(params.beta) && params.beta >= 0.0)) {
-    ThrowInvalid(function, "HopperParams::beta = " + Num(params.beta) +
-                               " must be finite and >= 0 (the spring damping is 2 omega beta).");
+    internal::ThrowInvalidArgument(
+        function, "HopperParams::beta = " + FormatNumber(params.beta) +
+                      " must be finite and >= 0 (the spring damping is 2 omega beta).");
   }
   if (!(std::isfinite(params.gravity) && params.gravity > 0.0)) {
-    ThrowInvalid(function, "HopperParams::gravity = " + Num(params.gravity) +
-                               " m/s^2 must be positive and finite.");
+    internal::ThrowInvalidArgument(function,
+                                   "HopperParams::gravity = " + FormatNumber(params.gravity) +
+                                       " m/s^2 must be positive and finite.");
   }
 }
 
 void CheckSetPoint(const char* function, double k, const char* name) {
   if (!(std::isfinite(k) && k < 1.0)) {
-    ThrowInvalid(function,
-                 std::string("set-point ") + name + " = " + Num(k) +
-                     " m is not below 1 m: the thrust factor tau = (1 - k) e^(beta pi) / "
-                     "(1 - x_b) would be <= 0, so the decompression spring omega tau would have "
-                     "zero (k = 1) or negative frequency and non-positive stiffness. Use k < 1 "
-                     "(k < 0 for a hopping set-point).");
+    internal::ThrowInvalidArgument(
+        function, std::string("set-point ") + name + " = " + FormatNumber(k) +
+                      " m is not below 1 m: the thrust factor tau = (1 - k) e^(beta pi) / "
+                      "(1 - x_b) would be <= 0, so the decompression spring omega tau would have "
+                      "zero (k = 1) or negative frequency and non-positive stiffness. Use k < 1 "
+                      "(k < 0 for a hopping set-point).");
   }
 }
 
 void CheckBottom(const char* function, double x_b) {
   if (!std::isfinite(x_b)) {
-    ThrowInvalid(function, "bottom x_b = " + Num(x_b) + " m must be finite and < 0.");
+    internal::ThrowInvalidArgument(
+        function, "bottom x_b = " + FormatNumber(x_b) + " m must be finite and < 0.");
   }
   if (x_b == 0.0) {
-    ThrowInvalid(function,
-                 "bottom x_b = 0 m: decompression from the rest state (0, 0) never ends (the "
-                 "leg stays at x = 0 and never lifts off); a bottom needs x_b < 0.");
+    internal::ThrowInvalidArgument(
+        function,
+        "bottom x_b = 0 m: decompression from the rest state (0, 0) never ends (the "
+        "leg stays at x = 0 and never lifts off); a bottom needs x_b < 0.");
   }
   if (x_b > 0.0) {
-    ThrowInvalid(function, "x_b = " + Num(x_b) +
-                               " m is not a bottom point: x > 0 is flight; a bottom has x_b < 0.");
+    internal::ThrowInvalidArgument(
+        function, "x_b = " + FormatNumber(x_b) +
+                      " m is not a bottom point: x > 0 is flight; a bottom has x_b < 0.");
   }
 }
 
 void CheckPhase(const char* function, double phase, const char* name) {
   if (!(std::isfinite(phase) && phase >= 0.0 && phase < 1.0)) {
-    ThrowInvalid(function, std::string(name) + " = " + Num(phase) +
-                               " is not a phase; phases are in [0, 1).");
+    internal::ThrowInvalidArgument(function, std::string(name) + " = " + FormatNumber(phase) +
+                                                 " is not a phase; phases are in [0, 1).");
   }
 }
 
 void CheckCoupling(const char* function, const HopperCoupling& coupling) {
   if (!(std::isfinite(coupling.k_b) && coupling.k_b < 0.0)) {
-    ThrowInvalid(function, "HopperCoupling::k_b = " + Num(coupling.k_b) +
-                               " m is not a hopping set-point; it must be < 0.");
+    internal::ThrowInvalidArgument(function, "HopperCoupling::k_b = " + FormatNumber(coupling.k_b) +
+                                                 " m is not a hopping set-point; it must be < 0.");
   }
   if (!(std::isfinite(coupling.k_s) && coupling.k_b + std::abs(coupling.k_s) < 1.0)) {
-    ThrowInvalid(function,
-                 "HopperCoupling::k_s = " + Num(coupling.k_s) + " m with k_b = " +
-                     Num(coupling.k_b) +
-                     " m lets R(phi) = k_b - k_s sin(2 pi phi) reach k_b + |k_s| >= 1 m, where "
-                     "the thrust factor is <= 0; use |k_s| < 1 - k_b = " +
-                     Num(1.0 - coupling.k_b) + " m.");
+    internal::ThrowInvalidArgument(
+        function, "HopperCoupling::k_s = " + FormatNumber(coupling.k_s) +
+                      " m with k_b = " + FormatNumber(coupling.k_b) +
+                      " m lets R(phi) = k_b - k_s sin(2 pi phi) reach k_b + |k_s| >= 1 m, where "
+                      "the thrust factor is <= 0; use |k_s| < 1 - k_b = " +
+                      FormatNumber(1.0 - coupling.k_b) + " m.");
   }
 }
 
 void CheckLandingVelocity(const char* function, double landing_velocity) {
   if (!(std::isfinite(landing_velocity) && landing_velocity < 0.0)) {
-    ThrowInvalid(function, "landing_velocity = " + Num(landing_velocity) +
-                               " m/s must be finite and < 0 (the leg touches down falling).");
+    internal::ThrowInvalidArgument(
+        function, "landing_velocity = " + FormatNumber(landing_velocity) +
+                      " m/s must be finite and < 0 (the leg touches down falling).");
   }
 }
 
@@ -162,10 +155,11 @@ void CheckPeriod(const char* function, const Model& m, double k, double period,
                  const char* name) {
   const double min_period = MinPeriod(m, k);
   if (!(std::isfinite(period) && period > min_period)) {
-    ThrowInvalid(function, std::string(name) + " = " + Num(period) +
-                               " s is not the period of any cycle with set-point k = " + Num(k) +
-                               " m: s_k maps bottoms x_b < 0 onto (" + Num(min_period) +
-                               ", inf) s.");
+    internal::ThrowInvalidArgument(
+        function, std::string(name) + " = " + FormatNumber(period) +
+                      " s is not the period of any cycle with set-point k = " + FormatNumber(k) +
+                      " m: s_k maps bottoms x_b < 0 onto (" + FormatNumber(min_period) +
+                      ", inf) s.");
   }
 }
 
@@ -200,19 +194,23 @@ double SetPointDerivative(const HopperCoupling& q, double phase) {
 
 void CheckAlternation(const char* function, double c_1, double phase_next) {
   if (c_1 > 1.0 + kPhaseSlack) {
-    ThrowAssumption(function,
-                    "resets do not alternate at this state: hopper 1 completes its next cycle "
-                    "before hopper 2 reaches its bottom (hopper 1's phase at hopper 2's reset "
-                    "would be C_1 = " + Num(c_1) +
-                        " > 1). The map assumes one reset of hopper 2 between two resets of "
-                        "hopper 1.");
+    internal::ThrowLogicError(
+        function,
+        "resets do not alternate at this state: hopper 1 completes its next cycle "
+        "before hopper 2 reaches its bottom (hopper 1's phase at hopper 2's reset "
+        "would be C_1 = " +
+            FormatNumber(c_1) +
+            " > 1). The map assumes one reset of hopper 2 between two resets of "
+            "hopper 1.");
   }
   if (phase_next > 1.0 + kPhaseSlack) {
-    ThrowAssumption(function,
-                    "resets do not alternate at this state: hopper 2 completes a second cycle "
-                    "before hopper 1 returns to its bottom (phi_2' = " + Num(phase_next) +
-                        " > 1). The map assumes one reset of hopper 2 between two resets of "
-                        "hopper 1.");
+    internal::ThrowLogicError(
+        function,
+        "resets do not alternate at this state: hopper 2 completes a second cycle "
+        "before hopper 1 returns to its bottom (phi_2' = " +
+            FormatNumber(phase_next) +
+            " > 1). The map assumes one reset of hopper 2 between two resets of "
+            "hopper 1.");
   }
 }
 
@@ -362,7 +360,8 @@ double CalcConjugateMap(const HopperParams& params, double k_old, double k_new, 
 double CalcSetPointReset(const HopperCoupling& coupling, double phase) {
   CheckCoupling("CalcSetPointReset", coupling);
   if (!std::isfinite(phase)) {
-    ThrowInvalid("CalcSetPointReset", "phase = " + Num(phase) + " is not finite.");
+    internal::ThrowInvalidArgument("CalcSetPointReset",
+                                   "phase = " + FormatNumber(phase) + " is not finite.");
   }
   return SetPoint(coupling, phase);
 }
@@ -370,8 +369,9 @@ double CalcSetPointReset(const HopperCoupling& coupling, double phase) {
 double CalcFixedPointPeriod(const HopperParams& params, double k_b) {
   CheckParams("CalcFixedPointPeriod", params);
   if (!(std::isfinite(k_b) && k_b < 0.0)) {
-    ThrowInvalid("CalcFixedPointPeriod",
-                 "k_b = " + Num(k_b) + " m is not a hopping set-point; it must be < 0.");
+    internal::ThrowInvalidArgument(
+        "CalcFixedPointPeriod",
+        "k_b = " + FormatNumber(k_b) + " m is not a hopping set-point; it must be < 0.");
   }
   const Model m = MakeModel(params);
   return m.a - m.b * k_b + m.c;  // s_{k_b}(k_b)

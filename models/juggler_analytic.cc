@@ -18,10 +18,11 @@
 // At (0, kappa_1), R'(0) = -2 kappa_1 q: J = [[1 + 2q, 1/kappa_1], [2 kappa_1 q (1 + 2q), 2q]],
 //   det 0, trace 1 + 4q: multipliers 0 and 1 + 4q.
 
-#include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "poincare/framework/error.h"
 
 namespace poincare::models {
 namespace {
@@ -29,52 +30,45 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kPhaseSlack = 1e-12;
 
-std::string Num(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
-
-[[noreturn]] void ThrowInvalid(const char* function, const std::string& what) {
-  throw std::invalid_argument(std::string(function) + "(): " + what);
-}
-
-[[noreturn]] void ThrowAssumption(const char* function, const std::string& what) {
-  throw std::logic_error(std::string(function) + "(): " + what);
-}
-
 void CheckField(const char* function, const JugglingFieldParams& p) {
   if (!(std::isfinite(p.kappa1) && p.kappa1 > 0.0)) {
-    ThrowInvalid(function, "JugglingFieldParams::kappa1 = " + Num(p.kappa1) +
-                               " 1/s must be positive and finite.");
+    internal::ThrowInvalidArgument(function,
+                                   "JugglingFieldParams::kappa1 = " + FormatNumber(p.kappa1) +
+                                       " 1/s must be positive and finite.");
   }
   if (!std::isfinite(p.kappa2)) {
-    ThrowInvalid(function, "JugglingFieldParams::kappa2 = " + Num(p.kappa2) + " must be finite.");
+    internal::ThrowInvalidArgument(
+        function, "JugglingFieldParams::kappa2 = " + FormatNumber(p.kappa2) + " must be finite.");
   }
   if (!(std::isfinite(p.a) && p.a > 0.0 && std::isfinite(p.b) && p.b > 0.0)) {
-    ThrowInvalid(function, "JugglingFieldParams::a = " + Num(p.a) + ", b = " + Num(p.b) +
-                               ": the frequency ratio A:B of eq. (5) must be positive.");
+    internal::ThrowInvalidArgument(
+        function, "JugglingFieldParams::a = " + FormatNumber(p.a) + ", b = " + FormatNumber(p.b) +
+                      ": the frequency ratio A:B of eq. (5) must be positive.");
   }
 }
 
 void CheckOneToOne(const char* function, const JugglingFieldParams& p) {
   CheckField(function, p);
   if (p.a != 1.0 || p.b != 1.0) {
-    ThrowInvalid(function, "the phase-velocity reset R(phi) and map (10) are for A = B = 1, but "
-                           "JugglingFieldParams has a = " +
-                               Num(p.a) + ", b = " + Num(p.b) + ".");
+    internal::ThrowInvalidArgument(
+        function,
+        "the phase-velocity reset R(phi) and map (10) are for A = B = 1, but "
+        "JugglingFieldParams has a = " +
+            FormatNumber(p.a) + ", b = " + FormatNumber(p.b) + ".");
   }
 }
 
 void CheckGravity(const char* function, double gravity) {
   if (!(std::isfinite(gravity) && gravity > 0.0)) {
-    ThrowInvalid(function, "gravity = " + Num(gravity) + " m/s^2 must be positive and finite.");
+    internal::ThrowInvalidArgument(
+        function, "gravity = " + FormatNumber(gravity) + " m/s^2 must be positive and finite.");
   }
 }
 
 void CheckRestitution(const char* function, double alpha) {
   if (!(std::isfinite(alpha) && alpha >= 0.0 && alpha <= 1.0)) {
-    ThrowInvalid(function, "restitution alpha = " + Num(alpha) + " must be in [0, 1].");
+    internal::ThrowInvalidArgument(
+        function, "restitution alpha = " + FormatNumber(alpha) + " must be in [0, 1].");
   }
 }
 
@@ -89,10 +83,11 @@ double ResetDerivative(const JugglingFieldParams& p, double phase) {
 double PositiveReset(const char* function, const JugglingFieldParams& p, double phase) {
   const double r = Reset(p, phase);
   if (!(r > 0.0)) {
-    ThrowAssumption(function, "the reset phase velocity R(" + Num(phase) + ") = " + Num(r) +
-                                  " 1/s is not positive, so no rebound realizes it; keep "
-                                  "2 pi |kappa2| < kappa1 (here kappa1 = " +
-                                  Num(p.kappa1) + ", kappa2 = " + Num(p.kappa2) + ").");
+    internal::ThrowLogicError(
+        function, "the reset phase velocity R(" + FormatNumber(phase) + ") = " + FormatNumber(r) +
+                      " 1/s is not positive, so no rebound realizes it; keep "
+                      "2 pi |kappa2| < kappa1 (here kappa1 = " +
+                      FormatNumber(p.kappa1) + ", kappa2 = " + FormatNumber(p.kappa2) + ").");
   }
   return r;
 }
@@ -104,10 +99,12 @@ struct MapPoint {
 MapPoint Evaluate(const char* function, const JugglingFieldParams& p, double x, double z) {
   CheckOneToOne(function, p);
   if (!(std::isfinite(x) && x >= 0.0 && x < 1.0)) {
-    ThrowInvalid(function, "phi_2 = " + Num(x) + " is not a phase; phases are in [0, 1).");
+    internal::ThrowInvalidArgument(
+        function, "phi_2 = " + FormatNumber(x) + " is not a phase; phases are in [0, 1).");
   }
   if (!(std::isfinite(z) && z > 0.0)) {
-    ThrowInvalid(function, "phi_2' = " + Num(z) + " 1/s must be positive and finite.");
+    internal::ThrowInvalidArgument(
+        function, "phi_2' = " + FormatNumber(z) + " 1/s must be positive and finite.");
   }
   MapPoint m;
   m.r_x = PositiveReset(function, p, x);
@@ -115,14 +112,16 @@ MapPoint Evaluate(const char* function, const JugglingFieldParams& p, double x, 
   m.r_c = PositiveReset(function, p, m.c_1);
   m.x_next = m.r_c * (1.0 - m.c_1) / m.r_x;
   if (m.c_1 > 1.0 + kPhaseSlack) {
-    ThrowAssumption(function, "hits do not alternate at this state: ball 1 would be hit again "
+    internal::ThrowLogicError(function,
+                              "hits do not alternate at this state: ball 1 would be hit again "
                               "before ball 2 (ball 1's phase at ball 2's hit C_1 = " +
-                                  Num(m.c_1) + " > 1).");
+                                  FormatNumber(m.c_1) + " > 1).");
   }
   if (m.x_next > 1.0 + kPhaseSlack) {
-    ThrowAssumption(function, "hits do not alternate at this state: ball 2 would be hit twice "
+    internal::ThrowLogicError(function,
+                              "hits do not alternate at this state: ball 2 would be hit twice "
                               "before ball 1 (phi_2' = " +
-                                  Num(m.x_next) + " > 1).");
+                                  FormatNumber(m.x_next) + " > 1).");
   }
   return m;
 }
@@ -160,8 +159,8 @@ Eigen::Vector2d CalcReferenceField(const JugglingFieldParams& params, double phi
 double CalcPhaseVelocityReset(const JugglingFieldParams& params, double other_phase) {
   CheckOneToOne("CalcPhaseVelocityReset", params);
   if (!std::isfinite(other_phase)) {
-    ThrowInvalid("CalcPhaseVelocityReset", "other_phase = " + Num(other_phase) +
-                                               " is not finite.");
+    internal::ThrowInvalidArgument(
+        "CalcPhaseVelocityReset", "other_phase = " + FormatNumber(other_phase) + " is not finite.");
   }
   return PositiveReset("CalcPhaseVelocityReset", params, other_phase);
 }
@@ -170,10 +169,11 @@ Eigen::Vector2d CalcBallPhaseCoordinates(double gravity, double height, double v
   CheckGravity("CalcBallPhaseCoordinates", gravity);
   if (!(std::isfinite(height) && height >= 0.0 && std::isfinite(velocity)) ||
       (height == 0.0 && velocity == 0.0)) {
-    ThrowInvalid("CalcBallPhaseCoordinates",
-                 "(b, b') = (" + Num(height) + ", " + Num(velocity) +
-                     ") is not a ball in flight: need finite b >= 0 m above the paddle and "
-                     "(b, b') != (0, 0).");
+    internal::ThrowInvalidArgument(
+        "CalcBallPhaseCoordinates",
+        "(b, b') = (" + FormatNumber(height) + ", " + FormatNumber(velocity) +
+            ") is not a ball in flight: need finite b >= 0 m above the paddle and "
+            "(b, b') != (0, 0).");
   }
   const double b0 = std::sqrt(velocity * velocity + 2.0 * gravity * height);
   return {(b0 - velocity) / (2.0 * b0), gravity / (2.0 * b0)};
@@ -182,12 +182,14 @@ Eigen::Vector2d CalcBallPhaseCoordinates(double gravity, double height, double v
 Eigen::Vector2d CalcBallStateFromPhase(double gravity, double phase, double phase_velocity) {
   CheckGravity("CalcBallStateFromPhase", gravity);
   if (!(std::isfinite(phase) && phase >= 0.0 && phase <= 1.0)) {
-    ThrowInvalid("CalcBallStateFromPhase",
-                 "phase = " + Num(phase) + " must be in [0, 1] (1 = just before the hit).");
+    internal::ThrowInvalidArgument(
+        "CalcBallStateFromPhase",
+        "phase = " + FormatNumber(phase) + " must be in [0, 1] (1 = just before the hit).");
   }
   if (!(std::isfinite(phase_velocity) && phase_velocity > 0.0)) {
-    ThrowInvalid("CalcBallStateFromPhase",
-                 "phase_velocity = " + Num(phase_velocity) + " 1/s must be positive and finite.");
+    internal::ThrowInvalidArgument(
+        "CalcBallStateFromPhase",
+        "phase_velocity = " + FormatNumber(phase_velocity) + " 1/s must be positive and finite.");
   }
   const double b0 = gravity / (2.0 * phase_velocity);
   const double v = b0 * (1.0 - 2.0 * phase);
@@ -208,8 +210,9 @@ double CalcPaddleVelocityForRebound(double restitution, double ball_velocity,
 double CalcReboundVelocity(double gravity, double phase_velocity) {
   CheckGravity("CalcReboundVelocity", gravity);
   if (!(std::isfinite(phase_velocity) && phase_velocity > 0.0)) {
-    ThrowInvalid("CalcReboundVelocity",
-                 "phase_velocity = " + Num(phase_velocity) + " 1/s must be positive and finite.");
+    internal::ThrowInvalidArgument(
+        "CalcReboundVelocity",
+        "phase_velocity = " + FormatNumber(phase_velocity) + " 1/s must be positive and finite.");
   }
   return gravity / (2.0 * phase_velocity);
 }

@@ -810,6 +810,13 @@ LimitCycleSummary FindLimitCycle(const System& system, const Context& template_c
   }
 }
 
+const char* LimitCycleSummary::stability_verdict() const {
+  if (is_stable()) return "stable";
+  if (std::abs(spectral_radius - 1.0) <= stability_margin)
+    return "not asymptotically stable (a multiplier on the unit circle)";
+  return "unstable";
+}
+
 std::string LimitCycleSummary::BriefReport() const {
   std::ostringstream out;
   out << std::setprecision(6);
@@ -838,7 +845,7 @@ std::string LimitCycleSummary::BriefReport() const {
     }
     if (zeros > 0) out << " and " << zeros << " below " << std::setprecision(2) << floor;
     out << std::setprecision(6) << "; spectral radius " << spectral_radius << ": "
-        << (is_stable() ? "stable" : "unstable");
+        << stability_verdict();
   }
   out << ".";
   return out.str();
@@ -890,7 +897,7 @@ std::string LimitCycleSummary::FullReport() const {
       out << "  " << std::setw(2) << i + 1 << ": " << std::left << std::setw(36)
           << FormatComplex(multipliers[i], 12) << std::right << " |mu| = " << std::setprecision(12)
           << std::abs(multipliers[i]) << "\n";
-    out << "  spectral radius " << spectral_radius << ": " << (is_stable() ? "stable" : "unstable")
+    out << "  spectral radius " << spectral_radius << ": " << stability_verdict()
         << "\n";
     if (multiplier_error_estimate >= 0.0)
       out << std::setprecision(3) << "  error estimate     multipliers " << multiplier_error_estimate

@@ -262,6 +262,10 @@ struct LimitCycleSummary {
 
   /// converged (or kUnstable) and spectral_radius < 1 - stability_margin.
   bool is_stable() const;
+  /// The verdict in words: "stable", "unstable", or, for a spectral radius of 1 within
+  /// stability_margin (every orbit of a harmonic oscillator is periodic), "not asymptotically
+  /// stable (a multiplier on the unit circle)".
+  const char* stability_verdict() const;
   /// One line: termination, residual, iterations, simulations, period, multipliers, verdict.
   std::string BriefReport() const;
   /// Everything: the problem, the fixed point by coordinate, the Jacobian, the multipliers

@@ -65,6 +65,9 @@ PoincareSection& PoincareSection::IgnoreInStateCheck(std::string name) {
 }
 
 PoincareSection& PoincareSection::AddContinuousCoordinate(std::string name, double wrap_period) {
+  POINCARE_THROW_UNLESS(!name.empty(), "PoincareSection::AddContinuousCoordinate(): the name is "
+                        "empty; give a continuous-state element's name (\"hopper1/x\") or its "
+                        "index.");
   SectionCoordinateSpec spec;
   spec.kind = SectionCoordinateSpec::Kind::kContinuousState;
   spec.name = std::move(name);
@@ -221,6 +224,18 @@ SectionChart::SectionChart(const System& system, PoincareSection section)
                                       spec.discrete_kind == DiscreteCoordinateKind::kTimeRelative
                                           ? "-t"
                                           : ""));
+    }
+    // The same element twice makes a Jacobian with two equal rows: a spurious multiplier.
+    for (const Coordinate& other : coordinates_) {
+      const bool same =
+          other.kind == c.kind &&
+          (c.kind == SectionCoordinateSpec::Kind::kContinuousState
+               ? other.root_index == c.root_index
+               : other.leaf_index == c.leaf_index && other.group == c.group &&
+                     other.element == c.element);
+      POINCARE_THROW_UNLESS(!same, fn, ": the state element of coordinate '", c.name,
+                            "' is already coordinate '", other.name,
+                            "'; give each element once.");
     }
     coordinates_.push_back(std::move(c));
   }

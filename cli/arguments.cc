@@ -24,7 +24,8 @@ double ParseNumber(const std::string& text, const std::string& what) {
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (text.empty()) throw UsageError{what + ": the value is empty"};
   if (ec == std::errc::result_out_of_range && ptr == end)
-    throw UsageError{what + ": '" + text + "' is out of the range of a double (about 1.8e308)"};
+    throw UsageError{what + ": '" + text + "' is out of the range of a double (nonzero magnitudes from about "
+                     "4.9e-324 to 1.8e308)"};
   if (ec != std::errc() || ptr != end || std::isnan(value))
     throw UsageError{what + ": '" + text + "' is not a number"};
   if (!std::isfinite(value)) throw UsageError{what + ": '" + text + "' is not finite"};

@@ -180,7 +180,12 @@ void CheckOutputs(const ParsedArgs& args) {
   for (const auto& [option, path] : {std::pair<std::string, std::string>{"--csv", args.csv},
                                      {"--plot", args.plot}}) {
     if (path.empty()) continue;
-    GnuplotQuote(path);  // a name with a line break is refused here, not after the run
+    // Refused here, not after the run: a name with a line break cannot go into the plot's
+    // gnuplot script, and is no name to give a file.
+    for (char c : path)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+        throw UsageError{option + " '" + path.substr(0, 80) + "': the file name contains a "
+                         "control character (a line break?); give a name without one"};
     const std::string why = CheckOutputPath(path);
     if (!why.empty()) throw UsageError{option + " " + path + ": " + why};
   }
@@ -520,7 +525,7 @@ void PrintCycleReport(const DiagramEntry& entry, const ParameterValues& values,
     o << "\n";
   }
   o << "  spectral radius   " << std::setprecision(10) << s.spectral_radius << ": "
-    << (s.is_stable() ? "stable" : "unstable") << "\n";
+    << s.stability_verdict() << "\n";
   out << o.str();
   model.AddCycleReport(s, &out, nullptr);
 }
@@ -595,6 +600,9 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
       const std::string why = spec->Check(v);
       if (!why.empty()) throw UsageError{"--param " + param + ": " + name + " " + why};
     }
+    if (!std::isfinite(stop - start))
+      throw UsageError{"--param " + param + ": the range STOP - START overflows a double; "
+                       "give bounds whose difference is below about 1.8e308"};
     num_points *= count;
     if (num_points > static_cast<double>(kMaxSweepPoints)) {
       std::ostringstream why;
@@ -679,7 +687,8 @@ int CommandSweep(const DiagramEntry& entry, const ParsedArgs& args, std::ostream
     out << DumpJson(json) << "\n";
   } else {
     out << "poincare sweep " << entry.name << " (" << DescribeValues(entry, values) << "): "
-        << result.points.size() << " points on " << result.num_threads << " threads, "
+        << result.points.size() << (result.points.size() == 1 ? " point on " : " points on ")
+        << result.num_threads << (result.num_threads == 1 ? " thread, " : " threads, ")
         << std::setprecision(3) << result.wall_time_sec << " s\n";
     for (const std::string& a : result.axis_names) out << std::setw(12) << a;
     out << std::setw(11) << "converged" << std::setw(18) << "period [s]" << std::setw(18)

@@ -4,6 +4,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <vector>
 
 #include "poincare/analysis/json.h"
 #include "poincare/cli/arguments.h"
@@ -62,8 +64,21 @@ Json ReadParameterFile(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) throw UsageError{where + "is a folder, not a file"};
   std::ifstream in(path);
   if (!in) throw UsageError{where + "cannot read it (" + std::strerror(errno) + ")"};
+  // A key given twice in one object is refused (JSON parsers keep one of them silently), as a
+  // --set given twice is.
+  std::vector<std::set<std::string>> keys;
+  const Json::parser_callback_t refuse_duplicates = [&](int, Json::parse_event_t event,
+                                                        Json& parsed) {
+    if (event == Json::parse_event_t::object_start) keys.emplace_back();
+    if (event == Json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+    if (event == Json::parse_event_t::key && !keys.empty() &&
+        !keys.back().insert(parsed.get<std::string>()).second)
+      throw UsageError{where + "the key '" + parsed.get<std::string>() + "' is given twice; "
+                       "give each parameter once"};
+    return true;
+  };
   try {
-    return Json::parse(in);
+    return Json::parse(in, refuse_duplicates);
   } catch (const Json::exception& e) {
     std::string what = e.what();
     const size_t bracket = what.find("] ");

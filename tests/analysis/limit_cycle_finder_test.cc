@@ -389,6 +389,24 @@ TEST(LimitCycleFailureTest, ASectionNameThatDoesNotResolveThrows) {
                   "are '\\(unnamed\\)/x', '\\(unnamed\\)/y'"));
 }
 
+TEST(LimitCycleFailureTest, AnEmptyCoordinateNameThrowsWhenTheSectionIsMade) {
+  EXPECT_THAT([] { VanDerPolSection().AddContinuousCoordinate(""); },
+              poincare::testing::ThrowsWithMessage(
+                  "AddContinuousCoordinate\\(\\): the name is empty"));
+}
+
+TEST(LimitCycleFailureTest, AStateElementGivenTwiceAsACoordinateThrows) {
+  // Two equal rows of the Jacobian would add a multiplier 0 that is no multiplier.
+  VanDerPol vdp(1.0);
+  auto context = vdp.CreateDefaultContext();
+  LimitCycleFinderOptions options;
+  options.section = VanDerPolSection().AddContinuousCoordinate(0);
+  EXPECT_THAT([&] { FindLimitCycle(vdp, *context, options); },
+              poincare::testing::ThrowsWithMessage(
+                  "the state element of coordinate '.*x' is already coordinate '.*x'; give each "
+                  "element once"));
+}
+
 TEST(LimitCycleFailureTest, AnInvalidToleranceThrowsWithTheFieldAndItsValue) {
   VanDerPol vdp(1.0);
   auto context = vdp.CreateDefaultContext();
@@ -449,6 +467,17 @@ TEST(LimitCycleFailureTest, AModelsRuntimeErrorDuringARunIsAFailedSimulation) {
   EXPECT_EQ(summary.termination_type, LimitCycleTermination::kFailure);
   EXPECT_THAT(summary.message, ::testing::HasSubstr("the simulation threw: "));
   EXPECT_THAT(summary.message, ::testing::HasSubstr("the model fails below x = limit"));
+}
+
+TEST(LimitCycleSummaryTest, AMultiplierOnTheUnitCircleIsNeitherStableNorUnstable) {
+  LimitCycleSummary s;
+  s.converged = true;
+  s.spectral_radius = 1.0;  // the harmonic oscillator's: every orbit is periodic
+  EXPECT_STREQ(s.stability_verdict(), "not asymptotically stable (a multiplier on the unit circle)");
+  s.spectral_radius = 0.5;
+  EXPECT_STREQ(s.stability_verdict(), "stable");
+  s.spectral_radius = 1.5;
+  EXPECT_STREQ(s.stability_verdict(), "unstable");
 }
 
 TEST(LimitCycleFailureTest, ADefaultSummarySaysTheFinderWasNotCalled) {

@@ -122,6 +122,13 @@ TEST_F(CliParamsTest, AFileAndSetsCombineButGiveEachParameterOnce) {
                    "--param kb=-2:-1:2: kb is also given with --params " + file + "; give it once");
 }
 
+TEST_F(CliParamsTest, AKeyGivenTwiceInTheFileIsAUsageError) {
+  // JSON parsers keep the last of two equal keys: it must not pass as the value given.
+  const std::string file = File("dup.json", R"({"kb": -1, "kb": -3})");
+  ExpectUsageError(Cli({"graph", "single-hopper", "--params", file}),
+                   "--params " + file + ": the key 'kb' is given twice; give each parameter once");
+}
+
 TEST_F(CliParamsTest, ChoicesAreTheirNamesAsStrings) {
   const std::string file = File("walker.json", R"({"controller": "computed-torque", "steps": 1})");
   const CliRun r = Cli({"graph", "semiquad-walker", "--params", file});

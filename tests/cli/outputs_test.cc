@@ -216,6 +216,11 @@ TEST_F(CliOutputsTest, APlotPathIsDataNotGnuplotCode) {
   const CliRun newline = Cli({"simulate", "van-der-pol", "--plot", Path("a\nb.png")});
   EXPECT_EQ(newline.status, 2);
   EXPECT_THAT(newline.err, HasSubstr("contains a control character"));
+  // A --csv without a plot: the same refusal, in words about the file name.
+  const CliRun bell = Cli({"simulate", "van-der-pol", "--csv", Path("a\ab.csv")});
+  EXPECT_EQ(bell.status, 2);
+  EXPECT_THAT(bell.err, HasSubstr("the file name contains a control character"));
+  EXPECT_THAT(bell.err, ::testing::Not(HasSubstr("gnuplot")));
 }
 
 TEST_F(CliOutputsTest, ThePlotFormatComesFromTheExtension) {
@@ -308,7 +313,18 @@ TEST(CliArgumentsTest, NonFiniteNumbersAreCalledSo) {
   EXPECT_EQ(Cli({"simulate", "van-der-pol", "--set", "mu=nan"}).err,
             "poincare: --set mu=nan: 'nan' is not a number\n");
   EXPECT_EQ(Cli({"simulate", "van-der-pol", "--set", "mu=1e400"}).err,
-            "poincare: --set mu=1e400: '1e400' is out of the range of a double (about 1.8e308)\n");
+            "poincare: --set mu=1e400: '1e400' is out of the range of a double (nonzero "
+            "magnitudes from about 4.9e-324 to 1.8e308)\n");
+  // Below the smallest subnormal: refused too, not read as 0.
+  EXPECT_EQ(Cli({"simulate", "van-der-pol", "--set", "mu=1e-400"}).status, 2);
+}
+
+TEST(CliArgumentsTest, ASweepRangeThatOverflowsIsAUsageError) {
+  // Both bounds are finite doubles, their difference (the Linspace step's numerator) is not.
+  const CliRun r = Cli({"sweep", "van-der-pol", "--param", "mu=-1e308:1e308:3", "--threads", "1"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "poincare: --param mu=-1e308:1e308:3: the range STOP - START overflows a "
+                   "double; give bounds whose difference is below about 1.8e308\n");
 }
 
 TEST(CliArgumentsTest, ParametersHaveNoPlaceholderLimits) {

@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -16,6 +15,7 @@
 #include "cli/cli_runner.h"
 #include "poincare/cli/cli.h"
 #include "poincare/cli/entries/van_der_pol.h"
+#include "poincare/framework/output_file.h"
 
 namespace poincare {
 namespace {
@@ -90,7 +90,9 @@ class CliParamsTest : public ::testing::Test {
   // Writes `text` to a file of the test's folder; returns its path.
   std::string File(const std::string& name, const std::string& text) const {
     const std::string path = (dir_ / name).string();
-    std::ofstream(path) << text;
+    OutputFile file(path, "CliParamsTest::File()");  // checked, then renamed into place
+    file.stream() << text;
+    file.Commit();
     return path;
   }
   fs::path dir_;

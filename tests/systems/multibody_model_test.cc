@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -16,6 +15,8 @@
 #include <Eigen/Eigenvalues>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "poincare/framework/output_file.h"
 
 namespace poincare {
 namespace {
@@ -600,7 +601,9 @@ MultibodyDescription MakeRotatedAcrobotInCode() {
 
 std::string WriteTempFile(const std::string& name, const std::string& text) {
   const std::string path = testing::TempDir() + name;
-  std::ofstream(path) << text;
+  OutputFile file(path, "WriteTempFile()");  // checked, then renamed into place
+  file.stream() << text;
+  file.Commit();
   return path;
 }
 
